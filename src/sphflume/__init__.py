@@ -1,0 +1,17 @@
+"""sphflume: a numerical wave flume on weakly-compressible SPH.
+
+The API is small: load a case, make a simulation, run it, read what it wrote::
+
+    import sphflume
+    case = sphflume.load_case("dambreak")          # a built-in name or a TOML file
+    result = sphflume.Simulation(case, out_dir="out").run()
+    last = result.frame(-1)                         # arrays of the last output frame
+"""
+__version__ = "0.1.0"
+
+from .case import Case, CaseError, builtin_cases, load_case  # noqa: E402
+from .simulation import RunResult, Simulation, read_results  # noqa: E402
+from .watch import Unstable  # noqa: E402
+
+__all__ = ["Case", "CaseError", "builtin_cases", "load_case", "Simulation", "RunResult",
+           "read_results", "Unstable", "__version__"]

@@ -1,0 +1,341 @@
+"""Case files: TOML, checked by a pydantic schema.
+
+A case file is read once, validated here, and from then on only the validated ``Case`` flows
+down the chain (case → particles → simulation → files). Every error names the file, the key
+and the reason, in one line: :class:`CaseError`.
+"""
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from . import diffusion, kernels, viscosity
+
+Pair = tuple[float, float]
+KernelName = Literal[tuple(kernels.KERNELS)]  # type: ignore[valid-type]
+ViscosityName = Literal[tuple(viscosity.MODELS)]  # type: ignore[valid-type]
+DiffusionName = Literal[tuple(diffusion.MODELS)]  # type: ignore[valid-type]
+
+
+class CaseError(Exception):
+    """A case that cannot be run: ``file: key: reason``."""
+
+    def __init__(self, file: str, key: str, reason: str):
+        self.file, self.key, self.reason = str(file), key, reason
+        super().__init__(f"{self.file}: {key}: {reason}" if key else f"{self.file}: {reason}")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def _ordered(v: Pair, what: str = "range") -> Pair:
+    lo, hi = v
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise ValueError(f"{what} must be finite, got {list(v)}")
+    if not lo < hi:
+        raise ValueError(f"{what} must be [min, max] with min < max, got {list(v)}")
+    return v
+
+
+class Domain(_Strict):
+    """The box [m] that fluid particles may occupy; leaving it stops the run."""
+    x: Pair
+    z: Pair
+
+    _check = field_validator("x", "z")(lambda v: _ordered(v))
+
+
+class Fluid(_Strict):
+    rho0: float = Field(1000.0, gt=0, description="reference density [kg/m³]")
+    gravity: float = Field(9.81, ge=0, description="gravitational acceleration [m/s²], along −z")
+    gamma: float = Field(7.0, gt=1, description="Tait exponent (eq 3-31)")
+    nu: float = Field(1.0e-6, ge=0, description="kinematic viscosity [m²/s]")
+
+
+class Resolution(_Strict):
+    """Particle spacing and smoothing length: h = coef_h·√(dx²+dz²) (SPHysics) or h = coef_dx·dx."""
+    dx: float = Field(gt=0, description="particle spacing along x [m]")
+    dz: float | None = Field(None, gt=0, description="particle spacing along z [m]; default dx")
+    coef_h: float | None = Field(None, gt=0)
+    coef_dx: float | None = Field(None, gt=0)
+
+    @model_validator(mode="after")
+    def _one_h_rule(self):
+        if (self.coef_h is None) == (self.coef_dx is None):
+            raise ValueError("give exactly one of coef_h (h = coef_h·√(dx²+dz²)) or coef_dx (h = coef_dx·dx)")
+        return self
+
+    @property
+    def spacing_z(self) -> float:
+        return self.dz if self.dz is not None else self.dx
+
+    @property
+    def h(self) -> float:
+        """Smoothing length [m]."""
+        if self.coef_h is not None:
+            return self.coef_h * math.hypot(self.dx, self.spacing_z)
+        return self.coef_dx * self.dx
+
+
+class EquationOfState(_Strict):
+    """Speed of sound: c0 = coef_sound·√(g·depth) (eq 3-33) or given directly."""
+    coef_sound: float | None = Field(None, gt=0)
+    depth: float | None = Field(None, gt=0, description="depth H in eq 3-33 [m]; default: the deepest fluid region")
+    c0: float | None = Field(None, gt=0, description="speed of sound [m/s]")
+
+    @model_validator(mode="after")
+    def _one_rule(self):
+        if (self.coef_sound is None) == (self.c0 is None):
+            raise ValueError("give exactly one of coef_sound or c0")
+        if self.c0 is not None and self.depth is not None:
+            raise ValueError("depth is used only with coef_sound")
+        return self
+
+
+class Scheme(_Strict):
+    """The SPH scheme as a composition of named options."""
+    kernel: KernelName = "wendland_c2"
+    integrator: Literal["verlet", "symplectic"] = "symplectic"
+    verlet_euler_every: int = Field(40, ge=1, description="Verlet: one Euler step every N (eqs 3-19…3-22)")
+    viscosity: ViscosityName = "artificial"
+    alpha: float | None = Field(None, ge=0, le=1, description="artificial viscosity α (eq 3-29); default 0.01")
+    density_diffusion: DiffusionName = "fourtakas"
+    delta: float | None = Field(None, ge=0, le=1, description="δ-SPH coefficient; default 0.1")
+    smagorinsky: float = Field(0.12, gt=0, description="SPS Smagorinsky constant Cs")
+    blending: float = Field(0.0066, ge=0, description="SPS blending constant CI")
+    cfl: float = Field(0.2, gt=0, le=1, description="CFL number ζ (eq 3-23)")
+    boundary: Literal["dbc"] = "dbc"
+    precision: Literal["float64", "float32"] = "float64"
+
+    @model_validator(mode="after")
+    def _options_belong(self):
+        if self.alpha is not None and self.viscosity != "artificial":
+            raise ValueError(f"alpha applies to viscosity = 'artificial' only, not '{self.viscosity}'")
+        if self.delta is not None and self.density_diffusion == "none":
+            raise ValueError("delta applies only when density_diffusion is 'molteni' or 'fourtakas'")
+        return self
+
+    @property
+    def alpha_value(self) -> float:
+        return 0.01 if self.alpha is None else self.alpha
+
+    @property
+    def delta_value(self) -> float:
+        return 0.1 if self.delta is None else self.delta
+
+
+class Time(_Strict):
+    end: float = Field(gt=0, description="end time [s]")
+    output_interval: float = Field(gt=0, description="interval between particle outputs [s]")
+
+
+class Output(_Strict):
+    folder: str = Field("sphflume_out", min_length=1)
+    vtk: bool = True
+
+
+class Stability(_Strict):
+    rho_min: float = Field(0.7, gt=0, lt=1, description="lowest allowed ρ/ρ0")
+    rho_max: float = Field(1.3, gt=1, description="highest allowed ρ/ρ0")
+    dt_min: float | None = Field(None, gt=0, description="time-step floor [s]; default 1e-3 × the initial CFL step")
+
+
+class FluidBox(_Strict):
+    type: Literal["box"]
+    x: Pair
+    z: Pair
+    velocity: Pair = (0.0, 0.0)
+    _check = field_validator("x", "z")(lambda v: _ordered(v))
+
+
+def _polygon(points: list[Pair]) -> list[Pair]:
+    if len(points) < 3:
+        raise ValueError(f"a polygon needs at least 3 points, got {len(points)}")
+    area = 0.5 * sum(x0 * z1 - x1 * z0 for (x0, z0), (x1, z1) in zip(points, points[1:] + points[:1]))
+    if abs(area) <= 0.0:
+        raise ValueError("polygon has zero area")
+    if not all(math.isfinite(c) for p in points for c in p):
+        raise ValueError("polygon points must be finite")
+    return points
+
+
+class FluidPolygon(_Strict):
+    type: Literal["polygon"]
+    points: list[Pair]
+    velocity: Pair = (0.0, 0.0)
+    _check = field_validator("points")(lambda v: _polygon(v))
+
+
+class StillWater(_Strict):
+    """All of the domain below ``level`` that no solid occupies (water over a beach, say)."""
+    type: Literal["still_water"]
+    level: float
+    x: Pair | None = None
+    _check = field_validator("x")(lambda v: v if v is None else _ordered(v))
+
+
+FluidRegion = Annotated[Union[FluidBox, FluidPolygon, StillWater], Field(discriminator="type")]
+
+
+class Tank(_Strict):
+    """Walls around the box x × z, on the named sides, outside it."""
+    type: Literal["tank"]
+    x: Pair
+    z: Pair
+    walls: list[Literal["left", "right", "bottom", "top"]] = ["left", "right", "bottom"]
+    _check = field_validator("x", "z")(lambda v: _ordered(v))
+
+    @field_validator("walls")
+    @classmethod
+    def _walls(cls, v):
+        if not v:
+            raise ValueError("a tank needs at least one wall")
+        if len(set(v)) != len(v):
+            raise ValueError(f"walls named twice: {v}")
+        return v
+
+
+class SolidBox(_Strict):
+    type: Literal["box"]
+    x: Pair
+    z: Pair
+    _check = field_validator("x", "z")(lambda v: _ordered(v))
+
+
+class SolidPolygon(_Strict):
+    """A solid body (beach, seawall, wall) bounded by the polygon."""
+    type: Literal["polygon"]
+    points: list[Pair]
+    _check = field_validator("points")(lambda v: _polygon(v))
+
+
+Solid = Annotated[Union[Tank, SolidBox, SolidPolygon], Field(discriminator="type")]
+
+
+class Case(_Strict):
+    """A validated case. ``source`` is the file it came from (for error messages)."""
+    name: str = Field(min_length=1)
+    description: str = ""
+    domain: Domain
+    fluid: Fluid = Fluid()
+    resolution: Resolution
+    eos: EquationOfState
+    scheme: Scheme = Scheme()
+    time: Time
+    output: Output = Output()
+    stability: Stability = Stability()
+    fluid_regions: list[FluidRegion] = Field(min_length=1)
+    solids: list[Solid] = Field(min_length=1)
+    source: str = "<memory>"
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        dx, dz = self.resolution.dx, self.resolution.spacing_z
+        (x0, x1), (z0, z1) = self.domain.x, self.domain.z
+        if dx > (x1 - x0) / 4 or dz > (z1 - z0) / 4:
+            raise ValueError("resolution.dx/dz: spacing is coarser than a quarter of the domain")
+        if self.time.output_interval > self.time.end:
+            raise ValueError("time.output_interval: longer than time.end")
+        return self
+
+
+# ----------------------------------------------------------------------------------------------
+# Loading
+
+def builtin_cases() -> dict[str, str]:
+    """Built-in case names → their one-line description."""
+    out = {}
+    for entry in sorted(resources.files("sphflume.cases").iterdir(), key=lambda p: p.name):
+        if entry.name.endswith(".toml"):
+            raw = tomllib.loads(entry.read_text())
+            out[entry.name[:-5]] = raw.get("description", "")
+    return out
+
+
+def _format_loc(loc: tuple, raw: dict) -> str:
+    """Turn a pydantic error location into a dotted key, dropping union tags."""
+    parts: list[str] = []
+    node = raw
+    for item in loc:
+        if isinstance(item, int):
+            parts.append(f"[{item}]")
+            node = node[item] if isinstance(node, list) and item < len(node) else None
+            continue
+        if isinstance(node, dict) and item not in node and node.get("type") == item:
+            continue  # the discriminator tag pydantic inserts for tagged unions
+        parts.append(("." if parts else "") + str(item))
+        node = node.get(item) if isinstance(node, dict) else None
+    return "".join(parts)
+
+
+def _apply_overrides(raw: dict, overrides: dict | None, file: str) -> dict:
+    raw = copy.deepcopy(raw)
+    for dotted, value in (overrides or {}).items():
+        keys = dotted.split(".")
+        node = raw
+        for k in keys[:-1]:
+            node = node.setdefault(k, {})
+            if not isinstance(node, dict):
+                raise CaseError(file, dotted, "cannot override inside a non-table value")
+        node[keys[-1]] = value
+    return raw
+
+
+def case_from_dict(raw: dict, file: str = "<memory>", overrides: dict | None = None) -> Case:
+    """Validate a raw case dictionary (as read from TOML); raise :class:`CaseError` if wrong."""
+    raw = _apply_overrides(raw, overrides, file)
+    if "source" in raw:
+        raise CaseError(file, "source", "reserved key; do not set it in a case file")
+    try:
+        return Case(**raw, source=str(file))
+    except ValidationError as err:
+        e = err.errors()[0]
+        key = _format_loc(e["loc"], raw)
+        msg = e["msg"].removeprefix("Value error, ")
+        if e["type"] == "extra_forbidden":
+            msg = "unknown key"
+        elif e["type"] == "missing":
+            msg = "required key is missing"
+        elif e["type"] in ("literal_error", "union_tag_invalid"):
+            msg = f"{msg} (got {e.get('input')!r})"
+        more = f" (and {len(err.errors()) - 1} more problem(s))" if len(err.errors()) > 1 else ""
+        raise CaseError(file, key, msg + more) from None
+    except TypeError as err:  # e.g. a top-level key given as a non-table
+        raise CaseError(file, "", str(err)) from None
+
+
+def load_case(name_or_path: str | Path, overrides: dict | None = None) -> Case:
+    """Load a built-in case by name, or a TOML case file by path, and validate it.
+
+    ``overrides`` maps dotted keys to values (``{"resolution.dx": 0.005}``), applied before
+    validation so that they are checked like the file itself.
+    """
+    text, file = _read(name_or_path)
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise CaseError(file, "", f"not valid TOML: {err}") from None
+    return case_from_dict(raw, file, overrides)
+
+
+def _read(name_or_path: str | Path) -> tuple[str, str]:
+    p = Path(name_or_path)
+    if p.suffix == ".toml" or p.exists():
+        if not p.is_file():
+            raise CaseError(str(p), "", "no such case file")
+        try:
+            return p.read_text(encoding="utf-8"), str(p)
+        except (OSError, UnicodeDecodeError) as err:
+            raise CaseError(str(p), "", f"cannot read: {err}") from None
+    entry = resources.files("sphflume.cases") / f"{name_or_path}.toml"
+    if not entry.is_file():
+        known = ", ".join(builtin_cases())
+        raise CaseError(str(name_or_path), "", f"neither a case file nor a built-in case (built-in: {known})")
+    return entry.read_text(encoding="utf-8"), f"<built-in {name_or_path}>"

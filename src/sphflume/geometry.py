@@ -1,0 +1,244 @@
+"""Geometry → particles: fluid regions filled on a lattice, solids turned into boundary layers.
+
+All particles sit on one lattice anchored at the domain's lower-left corner,
+(x, z) = (x_min + (i + ½)dx, z_min + (j + ½)dz), so that a wall on a lattice line has its
+first boundary layer half a spacing behind it and the fluid half a spacing in front: the
+lattice runs on unbroken through the wall, and the wall is where the geometry says it is.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import eos
+from .case import Case, CaseError, FluidBox, FluidPolygon, SolidBox, SolidPolygon, StillWater, Tank
+
+FLUID = 0
+BOUNDARY = 1
+
+
+def boundary_layers(case: Case, support: float) -> int:
+    """Boundary layers needed so that a fluid particle at a wall has full kernel support."""
+    h = case.resolution.h
+    dp = min(case.resolution.dx, case.resolution.spacing_z)
+    return max(1, math.ceil(support * h / dp - 1e-9))
+
+
+# ---------------------------------------------------------------------------- point predicates
+
+def points_in_polygon(x: np.ndarray, z: np.ndarray, poly) -> np.ndarray:
+    """Even-odd ray casting, vectorised over points; points on an edge count as inside."""
+    p = np.asarray(poly, dtype=float)
+    inside = np.zeros(x.shape, bool)
+    on_edge = np.zeros(x.shape, bool)
+    for (xa, za), (xb, zb) in zip(p, np.roll(p, -1, axis=0)):
+        crosses = ((za > z) != (zb > z))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xc = xa + (z - za) * (xb - xa) / (zb - za)
+        inside ^= crosses & (x < xc)
+        on_edge |= _dist_segment(x, z, xa, za, xb, zb) < 1e-9
+    return inside | on_edge
+
+
+def _dist_segment(x, z, xa, za, xb, zb):
+    ex, ez = xb - xa, zb - za
+    L2 = ex * ex + ez * ez
+    t = np.clip(((x - xa) * ex + (z - za) * ez) / L2, 0.0, 1.0) if L2 > 0 else 0.0
+    return np.hypot(x - (xa + t * ex), z - (za + t * ez))
+
+
+def dist_to_polygon_edges(x, z, poly) -> np.ndarray:
+    p = np.asarray(poly, dtype=float)
+    d = np.full(x.shape, np.inf)
+    for (xa, za), (xb, zb) in zip(p, np.roll(p, -1, axis=0)):
+        d = np.minimum(d, _dist_segment(x, z, xa, za, xb, zb))
+    return d
+
+
+def inside_solid(solid, x, z, tol=1e-9) -> np.ndarray:
+    """Whether points lie in the solid body (a tank: beyond one of its walls)."""
+    if isinstance(solid, Tank):
+        (x0, x1), (z0, z1) = solid.x, solid.z
+        w = set(solid.walls)
+        out = np.zeros(x.shape, bool)
+        if "left" in w:
+            out |= x < x0 - tol
+        if "right" in w:
+            out |= x > x1 + tol
+        if "bottom" in w:
+            out |= z < z0 - tol
+        if "top" in w:
+            out |= z > z1 + tol
+        return out
+    if isinstance(solid, SolidBox):
+        (x0, x1), (z0, z1) = solid.x, solid.z
+        return (x > x0 - tol) & (x < x1 + tol) & (z > z0 - tol) & (z < z1 + tol)
+    return points_in_polygon(x, z, solid.points)
+
+
+# ---------------------------------------------------------------------------- lattice
+
+class Lattice:
+    """The global particle lattice of a case."""
+
+    def __init__(self, case: Case):
+        self.x0, self.z0 = case.domain.x[0], case.domain.z[0]
+        self.dx, self.dz = case.resolution.dx, case.resolution.spacing_z
+
+    def points(self, xr, zr):
+        """Lattice points with x in [xr0, xr1] and z in [zr0, zr1] (a small tolerance outward)."""
+        eps = 1e-9
+        i0 = math.ceil((xr[0] - self.x0) / self.dx - 0.5 - eps)
+        i1 = math.floor((xr[1] - self.x0) / self.dx - 0.5 + eps)
+        j0 = math.ceil((zr[0] - self.z0) / self.dz - 0.5 - eps)
+        j1 = math.floor((zr[1] - self.z0) / self.dz - 0.5 + eps)
+        i = np.arange(i0, i1 + 1)
+        j = np.arange(j0, j1 + 1)
+        I, J = np.meshgrid(i, j, indexing="ij")
+        I, J = I.ravel(), J.ravel()
+        return I, J, self.x0 + (I + 0.5) * self.dx, self.z0 + (J + 0.5) * self.dz
+
+
+def _region_points(lat: Lattice, region, case: Case):
+    """Lattice indices and positions of a fluid region, with the free-surface level above each."""
+    eps = 1e-9
+    if isinstance(region, FluidBox):
+        # half-open box: a box [0, 1] holds exactly (1/dx) columns
+        I, J, X, Z = lat.points(region.x, region.z)
+        keep = (X < region.x[1] - eps) & (Z < region.z[1] - eps)
+        top = region.z[1]
+    elif isinstance(region, FluidPolygon):
+        p = np.asarray(region.points)
+        I, J, X, Z = lat.points((p[:, 0].min(), p[:, 0].max()), (p[:, 1].min(), p[:, 1].max()))
+        keep = points_in_polygon(X, Z, p) & (dist_to_polygon_edges(X, Z, p) > 1e-9)
+        top = float(p[:, 1].max())
+    else:  # StillWater
+        xr = region.x or case.domain.x
+        I, J, X, Z = lat.points(xr, (case.domain.z[0], region.level))
+        keep = (Z < region.level - eps)
+        for s in case.solids:
+            # keep water half a spacing clear of the solid surface, as the lattice does at walls
+            keep &= ~inside_solid(s, X, Z)
+            if not isinstance(s, Tank):
+                keep &= ~(dist_to_polygon_edges(X, Z, _solid_polygon(s)) < 0.5 * min(lat.dx, lat.dz) - 1e-9)
+        top = region.level
+    return I[keep], J[keep], X[keep], Z[keep], top
+
+
+def _solid_polygon(s):
+    if isinstance(s, SolidBox):
+        (x0, x1), (z0, z1) = s.x, s.z
+        return [(x0, z0), (x1, z0), (x1, z1), (x0, z1)]
+    return s.points
+
+
+def _solid_points(lat: Lattice, s, layers: int):
+    """Lattice points of the boundary layers of one solid."""
+    tx, tz = layers * lat.dx, layers * lat.dz
+    if isinstance(s, Tank):
+        (x0, x1), (z0, z1) = s.x, s.z
+        w = set(s.walls)
+        I, J, X, Z = lat.points((x0 - tx, x1 + tx), (z0 - tz, z1 + tz))
+        keep = inside_solid(s, X, Z)
+        # only within the layer band, and never above the tank's top unless it has a lid
+        keep &= (X > x0 - tx) & (X < x1 + tx) & (Z > z0 - tz)
+        keep &= (Z < z1 + tz) if "top" in w else (Z < z1)
+        return I[keep], J[keep], X[keep], Z[keep]
+    poly = np.asarray(_solid_polygon(s), float)
+    I, J, X, Z = lat.points((poly[:, 0].min(), poly[:, 0].max()), (poly[:, 1].min(), poly[:, 1].max()))
+    keep = inside_solid(s, X, Z) & (dist_to_polygon_edges(X, Z, poly) < layers * max(lat.dx, lat.dz))
+    return I[keep], J[keep], X[keep], Z[keep]
+
+
+# ---------------------------------------------------------------------------- particles
+
+def build_particles(case: Case, support: float, b: float):
+    """Particle positions, velocities, densities and kinds for a case.
+
+    Returns a dict of arrays: x, z, vx, vz, rho [SI], kind (0 fluid, 1 boundary) and the
+    number of boundary layers used. Mass is ρ0·dx·dz for every particle. Densities follow
+    the hydrostatic pressure below each region's free surface (Tait inverted), so still
+    water starts at rest; boundary particles take the hydrostatic density of the water
+    column above them (never below ρ0).
+    """
+    lat = Lattice(case)
+    rho0, g, gamma = case.fluid.rho0, case.fluid.gravity, case.fluid.gamma
+    (dx0, dx1), (dz0, dz1) = case.domain.x, case.domain.z
+    layers = boundary_layers(case, support)
+    file = case.source
+
+    fl_ij, fl_x, fl_z, fl_vx, fl_vz, fl_top = [], [], [], [], [], []
+    surfaces = []  # (x range, level) for the boundary densities
+    for k, region in enumerate(case.fluid_regions):
+        key = f"fluid_regions[{k}]"
+        I, J, X, Z, top = _region_points(lat, region, case)
+        if X.size == 0:
+            raise CaseError(file, key, "region holds no particle at this resolution")
+        if X.min() < dx0 or X.max() > dx1 or Z.min() < dz0 or Z.max() > dz1:
+            raise CaseError(file, key, f"fluid lies outside the domain x={list(case.domain.x)}, z={list(case.domain.z)}")
+        if not isinstance(region, StillWater):
+            for s_i, s in enumerate(case.solids):
+                hit = inside_solid(s, X, Z)
+                if hit.any():
+                    raise CaseError(file, key, f"fluid overlaps solids[{s_i}] ({s.type}) at "
+                                    f"x={X[hit][0]:.4g}, z={Z[hit][0]:.4g}")
+        vx, vz = region.velocity if not isinstance(region, StillWater) else (0.0, 0.0)
+        fl_ij.append(np.stack([I, J], 1)); fl_x.append(X); fl_z.append(Z)
+        fl_vx.append(np.full(X.size, vx)); fl_vz.append(np.full(X.size, vz))
+        fl_top.append(np.full(X.size, top))
+        surfaces.append((X.min() - 0.5 * lat.dx, X.max() + 0.5 * lat.dx, top))
+
+    fij = np.concatenate(fl_ij)
+    uniq, counts = np.unique(fij, axis=0, return_counts=True)
+    if (counts > 1).any():
+        raise CaseError(file, "fluid_regions", "fluid regions overlap each other")
+    fx, fz = np.concatenate(fl_x), np.concatenate(fl_z)
+    ftop = np.concatenate(fl_top)
+
+    # boundary layers, de-duplicated where solids meet
+    b_ij = [np.stack(_solid_points(lat, s, layers)[:2], 1) for s in case.solids]
+    for s_i, arr in enumerate(b_ij):
+        if arr.size == 0:
+            raise CaseError(file, f"solids[{s_i}]", "solid produces no boundary particle at this resolution")
+    bij = np.unique(np.concatenate(b_ij), axis=0)
+    # a fluid lattice site inside a solid's layers is an overlap the checks above missed
+    # (still water is carved out of solids, so only clashes from explicit regions remain)
+    clash = np.intersect1d(bij[:, 0] * 2_000_003 + bij[:, 1], fij[:, 0] * 2_000_003 + fij[:, 1])
+    if clash.size:
+        raise CaseError(file, "fluid_regions", "fluid overlaps a solid's boundary layers")
+    bx = lat.x0 + (bij[:, 0] + 0.5) * lat.dx
+    bz = lat.z0 + (bij[:, 1] + 0.5) * lat.dz
+
+    rho_f = np.array([eos.hydrostatic_density(max(t - z, 0.0), rho0, g, b, gamma) for t, z in zip(ftop, fz)])
+    level = np.full(bx.size, -np.inf)
+    for xa, xb, top in surfaces:
+        inx = (bx >= xa - layers * lat.dx) & (bx <= xb + layers * lat.dx)
+        level[inx] = np.maximum(level[inx], top)
+    depth_b = np.where(np.isfinite(level), np.maximum(level - bz, 0.0), 0.0)
+    rho_b = np.array([eos.hydrostatic_density(d, rho0, g, b, gamma) for d in depth_b])
+
+    n_f, n_b = fx.size, bx.size
+    return {
+        "x": np.concatenate([fx, bx]),
+        "z": np.concatenate([fz, bz]),
+        "vx": np.concatenate([np.concatenate(fl_vx), np.zeros(n_b)]),
+        "vz": np.concatenate([np.concatenate(fl_vz), np.zeros(n_b)]),
+        "rho": np.concatenate([rho_f, rho_b]),
+        "kind": np.concatenate([np.full(n_f, FLUID, np.int8), np.full(n_b, BOUNDARY, np.int8)]),
+        "layers": layers,
+    }
+
+
+def fluid_depth(case: Case) -> float:
+    """Depth H of the deepest fluid region [m], for c0 = coef_sound·√(g·H) (eq 3-33)."""
+    depths = []
+    for r in case.fluid_regions:
+        if isinstance(r, FluidBox):
+            depths.append(r.z[1] - r.z[0])
+        elif isinstance(r, FluidPolygon):
+            zs = [p[1] for p in r.points]
+            depths.append(max(zs) - min(zs))
+        else:
+            depths.append(r.level - case.domain.z[0])
+    return max(depths)

@@ -1,0 +1,131 @@
+"""Time integrators (thesis §3.3.1). Each step is an explicit, short list of operations on a
+simulation that offers ``evaluate()`` (sort, then rates) and ``time_step()`` (CFL, eq 3-23).
+
+Boundary particles (DBC) keep their position and velocity and integrate density only; their
+density is not allowed below ρ0, as in DualSPHysics, so a wall never pulls fluid onto it.
+"""
+from __future__ import annotations
+
+import numba as nb
+
+OPTS = dict(error_model="numpy", nogil=True, cache=True)
+
+
+# Row numbers in ParticleSet.f. The loops index f[row, i] directly: unpacking row views of
+# f inside a parallel loop (x, vx = f[0], f[2]) gave wrong results under Numba 0.68's parfors.
+X, Z, VX, VZ, RHO, E0, E1, E2, E3, E4 = range(10)
+
+
+@nb.njit(parallel=True, **OPTS)
+def _verlet_update(f, kind, ax, az, drho, dt, euler, rho0):
+    # extra rows: E0 = vx_prev, E1 = vz_prev, E2 = rho_prev
+    for i in nb.prange(kind.size):
+        if euler:  # eqs 3-19 … 3-21
+            rn = f[RHO, i] + dt * drho[i]
+        else:      # eqs 3-15 … 3-17
+            rn = f[E2, i] + 2.0 * dt * drho[i]
+        f[E2, i] = f[RHO, i]
+        if kind[i] != 0:
+            f[RHO, i] = max(rn, rho0)
+        else:
+            f[RHO, i] = rn
+            if euler:
+                vxn = f[VX, i] + dt * ax[i]
+                vzn = f[VZ, i] + dt * az[i]
+            else:
+                vxn = f[E0, i] + 2.0 * dt * ax[i]
+                vzn = f[E1, i] + 2.0 * dt * az[i]
+            f[X, i] += dt * f[VX, i] + 0.5 * dt * dt * ax[i]
+            f[Z, i] += dt * f[VZ, i] + 0.5 * dt * dt * az[i]
+            f[E0, i] = f[VX, i]
+            f[E1, i] = f[VZ, i]
+            f[VX, i] = vxn
+            f[VZ, i] = vzn
+
+
+@nb.njit(parallel=True, **OPTS)
+def _symplectic_predict(f, kind, ax, az, drho, dt, rho0):
+    # extra rows E0…E4: the state at the start of the step (x, z, vx, vz, ρ)
+    half = 0.5 * dt
+    for i in nb.prange(kind.size):
+        for r in range(5):
+            f[E0 + r, i] = f[r, i]
+        rn = f[RHO, i] + half * drho[i]
+        if kind[i] != 0:
+            f[RHO, i] = max(rn, rho0)
+        else:
+            f[RHO, i] = rn
+            f[X, i] += half * f[VX, i]
+            f[Z, i] += half * f[VZ, i]
+            f[VX, i] += half * ax[i]
+            f[VZ, i] += half * az[i]
+
+
+@nb.njit(parallel=True, **OPTS)
+def _symplectic_correct(f, kind, ax, az, drho, dt, rho0):
+    half = 0.5 * dt
+    for i in nb.prange(kind.size):
+        # ρⁿ⁺¹ = ρⁿ (2 − ε)/(2 + ε), ε = −(Dⁿ⁺½/ρⁿ⁺½) Δt (Leimkuhler; as DualSPHysics)
+        eps = -drho[i] / f[RHO, i] * dt
+        rn = f[E4, i] * (2.0 - eps) / (2.0 + eps)
+        if kind[i] != 0:
+            f[RHO, i] = max(rn, rho0)
+        else:
+            f[RHO, i] = rn
+            vxn = f[E2, i] + dt * ax[i]
+            vzn = f[E3, i] + dt * az[i]
+            f[X, i] += half * vxn
+            f[Z, i] += half * vzn
+            f[VX, i] = vxn
+            f[VZ, i] = vzn
+
+
+class Verlet:
+    """Verlet scheme (Verlet 1967; eqs 3-15 … 3-22): one force evaluation per step, with
+    an Euler step every ``euler_every`` steps to keep the two leapfrog chains together."""
+    extra_fields = ("vx_prev", "vz_prev", "rho_prev")
+    evaluations_per_step = 1
+
+    def __init__(self, euler_every: int = 40):
+        self.euler_every = euler_every
+        self.count = 0
+
+    def init_state(self, p):
+        p.row("vx_prev")[:] = p.vx
+        p.row("vz_prev")[:] = p.vz
+        p.row("rho_prev")[:] = p.rho
+
+    def step(self, sim) -> float:
+        sim.evaluate()
+        dt = sim.time_step()
+        self.count += 1
+        euler = (self.count % self.euler_every == 0) or self.count == 1
+        p, r = sim.particles, sim.rates
+        _verlet_update(p.f, p.kind, r.ax, r.az, r.drho, dt, euler, sim.params.rho0)
+        return dt
+
+
+class Symplectic:
+    """Symplectic position-Verlet scheme (Leimkuhler 1997), second order, two force
+    evaluations per step: half-step predictor, full-step corrector."""
+    extra_fields = ("x0", "z0", "vx0", "vz0", "rho0")
+    evaluations_per_step = 2
+
+    def init_state(self, p):
+        pass
+
+    def step(self, sim) -> float:
+        p, r = sim.particles, sim.rates
+        sim.evaluate()
+        dt = sim.time_step()
+        _symplectic_predict(p.f, p.kind, r.ax, r.az, r.drho, dt, sim.params.rho0)
+        sim.evaluate()
+        _symplectic_correct(p.f, p.kind, r.ax, r.az, r.drho, dt, sim.params.rho0)
+        return dt
+
+
+def get(scheme) -> Verlet | Symplectic:
+    """The integrator a case's scheme names."""
+    if scheme.integrator == "verlet":
+        return Verlet(scheme.verlet_euler_every)
+    return Symplectic()

@@ -1,0 +1,202 @@
+"""Compiled particle loops (Numba, parallel over particles).
+
+The loops only gather neighbours and call the formulas of ``kernels``, ``eos``,
+``equations``, ``viscosity`` and ``diffusion``. Which formulas are called is fixed when the
+loops are built (:func:`build`), so no option is tested per pair: the chosen functions are
+compile-time constants of the closure and LLVM inlines them.
+
+Particles must be sorted by cell (``neighbours``): the candidate neighbours of a particle in
+cell (ix, iz) are, for each of the rows iz−1, iz, iz+1, the contiguous run
+``cell_start[row + ix − 1] : cell_start[row + ix + 2]``.
+"""
+from __future__ import annotations
+
+import math
+from collections import namedtuple
+from functools import lru_cache
+
+import numba as nb
+import numpy as np
+
+from . import diffusion, eos, equations, kernels, viscosity
+
+OPTS = dict(error_model="numpy", nogil=True)
+
+#: Constants of a run, computed once (all SI): h, particle mass, ρ0, B, γ, c0, g, α, ν,
+#: η² = 0.01h², δ, Smagorinsky Cs, blending CI, Δ = particle spacing, (support·h)².
+Params = namedtuple("Params", "h mass rho0 b gamma c0 g alpha nu eta2 delta cs_sps ci_sps dp r2max")
+
+
+def _jit(fn):
+    return nb.njit(inline="never", **OPTS)(fn)
+
+
+_eos_pressure = _jit(eos.pressure)
+_eos_sound = _jit(eos.sound_speed)
+
+
+@nb.njit(parallel=True, **OPTS)
+def state_pass(prm, rho, pr2, cs):
+    """p/ρ² [Pa·m⁶/kg²] and sound speed [m/s] of every particle (eq 3-31)."""
+    for i in nb.prange(rho.size):
+        r = rho[i]
+        pr2[i] = _eos_pressure(r, prm.rho0, prm.b, prm.gamma) / (r * r)
+        cs[i] = _eos_sound(r, prm.rho0, prm.c0, prm.gamma)
+
+
+@nb.njit(parallel=True, **OPTS)
+def pressure_field(prm, rho, p):
+    """Pressure [Pa] of every particle (eq 3-31)."""
+    for i in nb.prange(rho.size):
+        p[i] = _eos_pressure(rho[i], prm.rho0, prm.b, prm.gamma)
+
+
+@lru_cache(maxsize=None)
+def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
+    """Compile the loops of one scheme. Returns a namespace with ``interact`` and ``sps_pass``."""
+    kmod = kernels.get(kernel_name)
+    vmod = viscosity.get(viscosity_name)
+    dmod = diffusion.get(diffusion_name)
+    kf = _jit(kmod.f)
+    visc_pair = _jit(vmod.pair)
+    diff_pair = _jit(dmod.pair)
+    cont_pair = _jit(equations.continuity_pair)
+    pres_pair = _jit(equations.pressure_pair)
+    cv_rate = _jit(equations.courant_viscous_rate)
+    use_sps = vmod.USES_SPS
+    if use_sps:
+        stress = _jit(vmod.stress)
+        stress_pair = _jit(vmod.stress_pair)
+    else:
+        @nb.njit(**OPTS)
+        def stress_pair(a, b, c, d, e, f, g, h, i, j, k):
+            return 0.0, 0.0
+        stress = None
+
+    @nb.njit(**OPTS)
+    def fluid_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs, txx, txz, tzz, cell_start, key, ncx):
+        xi, zi, vxi, vzi, rhoi = x[i], z[i], vx[i], vz[i], rho[i]
+        pri, ci = pr2[i], cs[i]
+        if use_sps:
+            txi, tci, tzi = txx[i], txz[i], tzz[i]
+        else:
+            txi = tci = tzi = 0.0
+        h, m = prm.h, prm.mass
+        ax = 0.0
+        az = 0.0
+        dr = 0.0
+        mu = 0.0
+        cz = key // ncx
+        cx = key - cz * ncx
+        for rz in range(-1, 2):
+            row = (cz + rz) * ncx + cx
+            for j in range(cell_start[row - 1], cell_start[row + 2]):
+                dx = xi - x[j]
+                dz = zi - z[j]
+                r2 = dx * dx + dz * dz
+                if r2 >= prm.r2max or j == i:
+                    continue
+                fw = kf(math.sqrt(r2), h)
+                dvx = vxi - vx[j]
+                dvz = vzi - vz[j]
+                rhoj = rho[j]
+                volj = m / rhoj
+                px, pz = pres_pair(pri, pr2[j], dx, dz, fw)
+                vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, fw, rhoi, rhoj, ci, cs[j])
+                if use_sps:
+                    sx, sz = stress_pair(txi, tci, tzi, txx[j], txz[j], tzz[j], rhoi, rhoj, fw, dx, dz)
+                else:
+                    sx = sz = 0.0
+                ax += m * (px + vxa + sx)
+                az += m * (pz + vza + sz)
+                dr += cont_pair(rhoi, volj, dvx, dvz, dx, dz, fw)
+                if kind[j] == 0:
+                    dr += diff_pair(prm, rhoi, rhoj, dz, r2, fw, volj)
+                mu = max(mu, cv_rate(h, dvx, dvz, dx, dz, r2, prm.eta2))
+        return ax, az - prm.g, dr, mu
+
+    @nb.njit(**OPTS)
+    def boundary_particle(i, prm, x, z, vx, vz, rho, kind, cell_start, key, ncx):
+        # DBC (Crespo et al. 2007): boundary particles obey continuity with the fluid around them
+        xi, zi, vxi, vzi, rhoi = x[i], z[i], vx[i], vz[i], rho[i]
+        dr = 0.0
+        cz = key // ncx
+        cx = key - cz * ncx
+        for rz in range(-1, 2):
+            row = (cz + rz) * ncx + cx
+            for j in range(cell_start[row - 1], cell_start[row + 2]):
+                if kind[j] != 0:
+                    continue
+                dx = xi - x[j]
+                dz = zi - z[j]
+                r2 = dx * dx + dz * dz
+                if r2 >= prm.r2max:
+                    continue
+                fw = kf(math.sqrt(r2), prm.h)
+                dr += cont_pair(rhoi, prm.mass / rho[j], vxi - vx[j], vzi - vz[j], dx, dz, fw)
+        return dr
+
+    @nb.njit(parallel=True, **OPTS)
+    def interact(prm, x, z, vx, vz, rho, kind, pr2, cs, txx, txz, tzz, cell_start, keys, ncx,
+                 ax, az, drho):
+        """Rates of every particle: acceleration [m/s²] (fluid) and dρ/dt [kg/m³/s] (all).
+        Returns (max |a|² over fluid [m²/s⁴], min over fluid of h/(cᵢ + maxⱼ|h vᵢⱼ·xᵢⱼ/r²|) [s])."""
+        a2max = 0.0
+        dtcv = np.inf
+        for i in nb.prange(x.size):
+            if kind[i] == 0:
+                a_x, a_z, d, mu = fluid_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs,
+                                                 txx, txz, tzz, cell_start, np.int64(keys[i]), ncx)
+                ax[i] = a_x
+                az[i] = a_z
+                drho[i] = d
+                a2max = max(a2max, a_x * a_x + a_z * a_z)
+                dtcv = min(dtcv, prm.h / (cs[i] + mu))
+            else:
+                ax[i] = 0.0
+                az[i] = 0.0
+                drho[i] = boundary_particle(i, prm, x, z, vx, vz, rho, kind, cell_start,
+                                            np.int64(keys[i]), ncx)
+        return a2max, dtcv
+
+    sps_pass = None
+    if use_sps:
+        @nb.njit(parallel=True, **OPTS)
+        def sps_pass(prm, x, z, vx, vz, rho, kind, cell_start, keys, ncx, txx, txz, tzz):
+            """SPS stress of every fluid particle from its SPH velocity gradient."""
+            for i in nb.prange(x.size):
+                if kind[i] != 0:
+                    txx[i] = txz[i] = tzz[i] = 0.0
+                    continue
+                xi, zi, vxi, vzi = x[i], z[i], vx[i], vz[i]
+                key = np.int64(keys[i])
+                cz = key // ncx
+                cx = key - cz * ncx
+                uxx = uxz = uzx = uzz = 0.0
+                for rz in range(-1, 2):
+                    row = (cz + rz) * ncx + cx
+                    for j in range(cell_start[row - 1], cell_start[row + 2]):
+                        dx = xi - x[j]
+                        dz = zi - z[j]
+                        r2 = dx * dx + dz * dz
+                        if r2 >= prm.r2max or j == i:
+                            continue
+                        fw = kf(math.sqrt(r2), prm.h) * prm.mass / rho[j]
+                        # ∂u/∂x ≈ Σ Vⱼ (uⱼ − uᵢ) ∂W/∂x = −Σ Vⱼ dv fw dx
+                        dvx = vxi - vx[j]
+                        dvz = vzi - vz[j]
+                        uxx -= dvx * fw * dx
+                        uxz -= dvx * fw * dz
+                        uzx -= dvz * fw * dx
+                        uzz -= dvz * fw * dz
+                txx[i], txz[i], tzz[i] = stress(prm, rho[i], uxx, uxz, uzx, uzz)
+
+    class Loops:
+        pass
+
+    loops = Loops()
+    loops.interact = interact
+    loops.sps_pass = sps_pass
+    loops.uses_sps = use_sps
+    loops.support = kmod.SUPPORT
+    return loops

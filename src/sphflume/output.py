@@ -1,0 +1,92 @@
+"""Output: ParaView files (one VTU per output time, collected by a PVD) and their reader.
+
+The PVD is rewritten after every frame, so a run that stops early leaves a collection that
+ParaView opens as it stands.
+"""
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+from pyevtk.hl import pointsToVTK
+
+from .loops import pressure_field
+
+_VTK_TYPES = {"Float64": np.float64, "Float32": np.float32, "Int8": np.int8, "UInt8": np.uint8,
+              "Int32": np.int32, "UInt32": np.uint32, "Int64": np.int64}
+
+
+class VtkWriter:
+    """Writes particles as ``<folder>/particles_NNNN.vtu`` and ``<folder>/particles.pvd``."""
+
+    def __init__(self, folder: Path):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.frames: list[tuple[float, str]] = []
+
+    def write(self, t: float, particles, prm) -> Path:
+        """Write one frame at time ``t`` [s]: position, velocity, density, pressure, type, id."""
+        p = particles
+        order = np.argsort(p.pid, kind="stable")  # frames in the case's particle order
+        x = np.ascontiguousarray(p.x[order], np.float64)
+        z = np.ascontiguousarray(p.z[order], np.float64)
+        rho = np.ascontiguousarray(p.rho[order], np.float64)
+        y = np.zeros_like(x)
+        vx = np.ascontiguousarray(p.vx[order], np.float64)
+        vz = np.ascontiguousarray(p.vz[order], np.float64)
+        pressure = np.empty_like(rho)
+        pressure_field(prm, rho, pressure)
+        name = f"particles_{len(self.frames):04d}"
+        pointsToVTK(str(self.folder / name), x, y, z, data={
+            "velocity": (vx, y.copy(), vz),
+            "density": rho,
+            "pressure": np.ascontiguousarray(pressure),
+            "type": np.ascontiguousarray(p.kind[order]),
+            "id": np.ascontiguousarray(p.pid[order]),
+        })
+        self.frames.append((t, name + ".vtu"))
+        self._write_pvd()
+        return self.folder / (name + ".vtu")
+
+    def _write_pvd(self):
+        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="0" file={quoteattr(f)}/>'
+                         for t, f in self.frames)
+        text = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" '
+                'byte_order="LittleEndian">\n  <Collection>\n' + rows + "\n  </Collection>\n</VTKFile>\n")
+        tmp = self.folder / "particles.pvd.tmp"
+        tmp.write_text(text)
+        tmp.replace(self.folder / "particles.pvd")
+
+
+def read_vtu(path: str | Path) -> dict[str, np.ndarray]:
+    """Read a VTU written by :class:`VtkWriter` into arrays (``points`` is N × 3)."""
+    raw = Path(path).read_bytes()
+    marker = raw.index(b'<AppendedData encoding="raw">')
+    header = raw[:marker].decode()
+    start = raw.index(b"_", marker) + 1
+    out = {}
+    for m in re.finditer(r'<DataArray Name="([^"]+)" NumberOfComponents="(\d+)" type="(\w+)" '
+                         r'format="appended" offset="(\d+)"', header):
+        name, ncomp, typ, off = m.group(1), int(m.group(2)), m.group(3), int(m.group(4))
+        pos = start + off
+        nbytes = int(np.frombuffer(raw, np.uint64, 1, pos)[0])
+        arr = np.frombuffer(raw, _VTK_TYPES[typ], nbytes // np.dtype(_VTK_TYPES[typ]).itemsize, pos + 8)
+        out[name] = arr.reshape(-1, ncomp) if ncomp > 1 else arr.copy()
+    return out
+
+
+def read_pvd(path: str | Path) -> list[tuple[float, Path]]:
+    """(time [s], VTU path) of every frame listed in a PVD collection."""
+    path = Path(path)
+    rows = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', path.read_text())
+    return [(float(t), path.parent / f) for t, f in rows]
+
+
+def write_json(path: Path, data: dict) -> None:
+    """Write JSON atomically (a crash never leaves half a file)."""
+    tmp = Path(str(path) + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2, default=str))
+    tmp.replace(path)

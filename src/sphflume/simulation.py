@@ -1,0 +1,291 @@
+"""The simulation: a validated case, its particles, the compiled loops, the integrator, and the
+callbacks (writers, probes) that run on a schedule. ``Simulation(case).run()`` is the whole API.
+"""
+from __future__ import annotations
+
+import math
+import os
+import platform
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numba
+import numpy as np
+
+from . import __version__, eos, geometry, integrators, loops, timestep
+from .case import Case, CaseError
+from .neighbours import CellList, Grid, gather
+from .output import VtkWriter, read_pvd, read_vtu, write_json
+from .particles import ParticleSet
+from .watch import Unstable, Watch
+
+
+@dataclass
+class Rates:
+    """Rates of the last force evaluation: acceleration [m/s²], dρ/dt [kg/m³/s]."""
+    ax: np.ndarray
+    az: np.ndarray
+    drho: np.ndarray
+    a2max: float = 0.0
+    dt_cv: float = math.inf
+
+
+@dataclass
+class Callback:
+    """``fn(sim)`` called every ``interval`` seconds of physical time (and at t = 0)."""
+    fn: Callable
+    interval: float
+    next_t: float = 0.0
+
+
+def speed_of_sound(case: Case) -> float:
+    """c0 [m/s]: given, or coef_sound·√(g·H) (eq 3-33)."""
+    if case.eos.c0 is not None:
+        return case.eos.c0
+    if case.fluid.gravity <= 0:
+        raise CaseError(case.source, "eos.coef_sound", "needs gravity > 0 (c0 = coef·√(gH)); give eos.c0 instead")
+    depth = case.eos.depth if case.eos.depth is not None else geometry.fluid_depth(case)
+    return case.eos.coef_sound * math.sqrt(case.fluid.gravity * depth)
+
+
+class Simulation:
+    """A run of one case.
+
+    Parameters: ``case`` (validated), ``out_dir`` (default: the case's output folder),
+    ``end_time`` [s] (default: the case's), ``threads`` (default: all cores),
+    ``write_vtk`` (default: the case's ``output.vtk``), ``progress`` (None: when on a terminal).
+    """
+
+    def __init__(self, case: Case, out_dir: str | Path | None = None, end_time: float | None = None,
+                 threads: int | None = None, write_vtk: bool | None = None, progress: bool | None = None):
+        self.case = case
+        if threads is not None:
+            if not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
+                raise ValueError(f"threads must be 1…{numba.config.NUMBA_NUM_THREADS}, got {threads}")
+            numba.set_num_threads(threads)
+        self.threads = numba.get_num_threads()
+        self.end_time = float(end_time if end_time is not None else case.time.end)
+        if not self.end_time > 0:
+            raise ValueError(f"end time must be > 0 s, got {self.end_time}")
+        self.out_dir = Path(out_dir if out_dir is not None else case.output.folder)
+        self.write_vtk = case.output.vtk if write_vtk is None else write_vtk
+        self.progress = progress
+
+        sch, fl, res = case.scheme, case.fluid, case.resolution
+        self.loops = loops.build(sch.kernel, sch.viscosity, sch.density_diffusion)
+        self.c0 = speed_of_sound(case)
+        b = eos.tait_b(fl.rho0, self.c0, fl.gamma)
+        built = geometry.build_particles(case, self.loops.support, b)
+        self.layers = built["layers"]
+        dtype = np.float32 if sch.precision == "float32" else np.float64
+        self.integrator = integrators.get(sch)
+        self.particles = ParticleSet(built["x"], built["z"], built["vx"], built["vz"], built["rho"],
+                                     built["kind"], dtype, self.integrator.extra_fields)
+        self.integrator.init_state(self.particles)
+        h = res.h
+        self.params = loops.Params(
+            h=h, mass=fl.rho0 * res.dx * res.spacing_z, rho0=fl.rho0, b=b, gamma=fl.gamma,
+            c0=self.c0, g=fl.gravity, alpha=sch.alpha_value, nu=fl.nu, eta2=0.01 * h * h,
+            delta=sch.delta_value if sch.density_diffusion != "none" else 0.0,
+            cs_sps=sch.smagorinsky, ci_sps=sch.blending, dp=min(res.dx, res.spacing_z),
+            r2max=(self.loops.support * h) ** 2)
+        p = self.particles
+        (x0, x1), (z0, z1) = case.domain.x, case.domain.z
+        grid = Grid.covering(min(x0, p.x.min()), max(x1, p.x.max()), min(z0, p.z.min()),
+                             max(z1, p.z.max()), self.loops.support * h)
+        self.cells = CellList(grid, p.n)
+        n = p.n
+        self.rates = Rates(np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(n, dtype))
+        self._pr2 = np.zeros(n, dtype)
+        self._cs = np.zeros(n, dtype)
+        m = n if self.loops.uses_sps else 1
+        self._tau = [np.zeros(m, dtype) for _ in range(3)]
+        self._keys_sorted = np.empty(n, np.uint32)
+        self.dt_cfl0 = sch.cfl * h / self.c0
+        st = case.stability
+        self.watch = Watch(x0, x1, z0, z1, st.rho_min * fl.rho0, st.rho_max * fl.rho0,
+                           st.dt_min if st.dt_min is not None else 1e-3 * self.dt_cfl0)
+        self.t = 0.0
+        self.steps = 0
+        self.evaluations = 0
+        self.callbacks: list[Callback] = []
+        self.dt_min_seen, self.dt_max_seen = math.inf, 0.0
+        self.max_density_variation = 0.0
+
+    # ------------------------------------------------------------------ physics of one evaluation
+
+    def evaluate(self) -> Rates:
+        """Sort the particles by cell, then compute every particle's rates."""
+        p, c, prm, r = self.particles, self.cells, self.params, self.rates
+        perm = c.sort(p.x, p.z)
+        p.reorder(perm)
+        keys = self._keys_sorted
+        gather(c.keys, perm, keys)  # cell keys in the new order
+        loops.state_pass(prm, p.rho, self._pr2, self._cs)
+        txx, txz, tzz = self._tau
+        if self.loops.uses_sps:
+            self.loops.sps_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys,
+                                c.grid.ncx, txx, txz, tzz)
+        r.a2max, r.dt_cv = self.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self._pr2,
+                                               self._cs, txx, txz, tzz, c.cell_start, keys,
+                                               c.grid.ncx, r.ax, r.az, r.drho)
+        self.evaluations += 1
+        return r
+
+    def time_step(self) -> float:
+        """Δt from the last evaluation (eq 3-23) [s]."""
+        return timestep.cfl_step(self.case.scheme.cfl, self.params.h, math.sqrt(self.rates.a2max),
+                                 self.rates.dt_cv)
+
+    # ------------------------------------------------------------------ schedule and run
+
+    def add_callback(self, fn: Callable, interval: float) -> None:
+        """Call ``fn(sim)`` at t = 0 and then every ``interval`` seconds of physical time."""
+        if not interval > 0:
+            raise ValueError(f"callback interval must be > 0 s, got {interval}")
+        self.callbacks.append(Callback(fn, interval))
+
+    def _due(self, final=False):
+        for cb in self.callbacks:
+            if self.t >= cb.next_t - 1e-12 or final:
+                cb.fn(self)
+                while cb.next_t <= self.t + 1e-12:
+                    cb.next_t += cb.interval
+
+    def fluid_mass(self) -> float:
+        """Total fluid mass [kg per m width]."""
+        return self.particles.n_fluid * self.params.mass
+
+    def run(self) -> "RunResult":
+        """Advance to the end time, writing frames and calling callbacks; returns a summary.
+
+        An unstable run stops at once: the state it reached is written as a last frame,
+        ``run.json`` records the diagnosis, and :class:`~sphflume.watch.Unstable` is raised.
+        """
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        writer = VtkWriter(self.out_dir) if self.write_vtk else None
+        if writer:
+            self.add_callback(lambda s: writer.write(s.t, s.particles, s.params), self.case.time.output_interval)
+        t_compile = time.perf_counter()
+        self.evaluate()  # compiles the loops, outside the timed stepping
+        compile_s = time.perf_counter() - t_compile
+        self.watch.check(self.particles, 0.0, 0, self.dt_cfl0)
+        self._due()
+        status, diagnosis, details = "completed", "", {}
+        wall0 = time.perf_counter()
+        with _progress(self.progress, self.case.name, self.end_time) as bar:
+            last_bar = 0.0
+            try:
+                while self.t < self.end_time - 1e-12:
+                    dt = self.integrator.step(self)
+                    self.t += dt
+                    self.steps += 1
+                    self.dt_min_seen = min(self.dt_min_seen, dt)
+                    self.dt_max_seen = max(self.dt_max_seen, dt)
+                    self.watch.check(self.particles, self.t, self.steps, dt)
+                    self._due()
+                    now = time.perf_counter()
+                    if bar is not None and now - last_bar > 0.25:
+                        last_bar = now
+                        rate = self.steps / max(now - wall0, 1e-9)
+                        bar.update(min(self.t, self.end_time), rate=f"{rate:,.0f} steps/s")
+            except Unstable as err:
+                status, diagnosis, details = "unstable", err.diagnosis, err.details
+                if writer:
+                    writer.write(self.t, self.particles, self.params)
+            except KeyboardInterrupt:
+                status, diagnosis = "interrupted", "stopped by the user"
+            if bar is not None:
+                bar.update(min(self.t, self.end_time), rate="")
+        wall = time.perf_counter() - wall0
+        if status == "completed" and writer and writer.frames[-1][0] < self.t - 1e-12 and \
+                self.t - writer.frames[-1][0] > 0.5 * self.case.time.output_interval:
+            writer.write(self.t, self.particles, self.params)
+        result = RunResult(self._summary(status, diagnosis, details, wall, compile_s), self.out_dir)
+        write_json(self.out_dir / "run.json", result.info)
+        if status == "unstable":
+            raise Unstable(diagnosis, details)
+        return result
+
+    def _summary(self, status, diagnosis, details, wall, compile_s) -> dict:
+        p = self.particles
+        return {
+            "status": status,
+            "diagnosis": diagnosis,
+            "details": details,
+            "case": self.case.model_dump(mode="json"),
+            "versions": {"sphflume": __version__, "numba": numba.__version__, "numpy": np.__version__,
+                         "python": sys.version.split()[0]},
+            "machine": {"platform": platform.platform(), "cpus": os.cpu_count(), "threads": self.threads},
+            "particles": {"fluid": p.n_fluid, "boundary": p.n_boundary, "total": p.n,
+                          "boundary_layers": self.layers},
+            "parameters": self.params._asdict(),
+            "t_end": self.t,
+            "steps": self.steps,
+            "force_evaluations": self.evaluations - 1,
+            "dt": {"min": self.dt_min_seen if self.steps else None, "max": self.dt_max_seen if self.steps else None,
+                   "mean": self.t / self.steps if self.steps else None},
+            "compile_s": compile_s,
+            "wall_s": wall,
+            "particle_steps_per_s": p.n * self.steps / wall if wall > 0 else None,
+        }
+
+
+class _NoBar:
+    def __enter__(self):
+        return None
+
+    def __exit__(self, *a):
+        return False
+
+
+class _Bar:
+    def __init__(self, name, total):
+        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+        self.p = Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                          TextColumn("t = {task.completed:.3f} / {task.total:.3f} s"),
+                          TextColumn("{task.fields[rate]}"), TimeRemainingColumn())
+        self.task = self.p.add_task(name, total=total, rate="")
+
+    def __enter__(self):
+        self.p.start()
+        return self
+
+    def update(self, t, rate):
+        self.p.update(self.task, completed=t, rate=rate)
+
+    def __exit__(self, *a):
+        self.p.stop()
+        return False
+
+
+def _progress(enabled, name, total):
+    if enabled is None:
+        enabled = sys.stderr.isatty()
+    return _Bar(name, total) if enabled else _NoBar()
+
+
+@dataclass
+class RunResult:
+    """What a run wrote: ``info`` (the run.json content) and the output folder."""
+    info: dict
+    out_dir: Path
+    frames: list = field(default_factory=list)
+
+    def __post_init__(self):
+        pvd = self.out_dir / "particles.pvd"
+        self.frames = read_pvd(pvd) if pvd.exists() else []
+
+    def frame(self, k: int) -> dict:
+        """Arrays of frame k (negative counts from the end)."""
+        return read_vtu(self.frames[k][1])
+
+
+def read_results(out_dir: str | Path) -> RunResult:
+    """Open the results a run left in ``out_dir``."""
+    import json
+    out_dir = Path(out_dir)
+    return RunResult(json.loads((out_dir / "run.json").read_text()), out_dir)
