@@ -1,0 +1,72 @@
+"""Kernel properties (thesis eqs 3-6 … 3-10), by quadrature, for every registered kernel."""
+import math
+
+import numpy as np
+import pytest
+
+from sphflume import kernels
+
+H = 0.013  # any smoothing length [m]; the checks are scale-free
+KERNELS = sorted(kernels.KERNELS)
+
+
+def _radial_quadrature(fn, h, support, n=4000):
+    # Gauss–Legendre on each smooth piece [0, h] and [h, 2h]: the cubic spline has a kink at
+    # r = h; on each piece the integrands are polynomials, so the rule is exact to round-off.
+    xg, wg = np.polynomial.legendre.leggauss(n // 2)
+    total = 0.0
+    for a, b in ((0.0, h), (h, support * h)):
+        r = 0.5 * (b - a) * xg + 0.5 * (b + a)
+        total += 0.5 * (b - a) * sum(wi * fn(ri) for ri, wi in zip(r, wg))
+    return total
+
+
+@pytest.mark.parametrize("name", KERNELS)
+def test_kernel_integrates_to_one(name):
+    # eq 3-7: ∫W dΩ = 1 in 2D (∫ W(r) 2πr dr); tolerance 1e-6 as the issue asks
+    k = kernels.get(name)
+    total = _radial_quadrature(lambda r: k.w(r, H) * 2 * math.pi * r, H, k.SUPPORT, n=200)
+    assert abs(total - 1.0) < 1e-6
+
+
+@pytest.mark.parametrize("name", KERNELS)
+def test_kernel_gradient_integrates_to_zero_and_first_moment(name):
+    # ∫∇W dΩ = 0 (odd integrand, checked on an off-centre grid so symmetry is not assumed);
+    # ∫ x ∂W/∂x dΩ = −∫W dΩ = −1 checks the gradient's normalisation, which ∫∇W = 0 alone
+    # cannot. A 2D midpoint grid of 1200² cells over the support: error well below 1e-6.
+    k = kernels.get(name)
+    R = k.SUPPORT * H
+    n = 1200
+    e = np.linspace(-R, R, n + 1)
+    c = 0.5 * (e[1:] + e[:-1]) + 0.37 * (e[1] - e[0])  # shifted: no point sits at r = 0
+    X, Z = np.meshgrid(c, c, indexing="ij")
+    r = np.hypot(X, Z).ravel()
+    fw = np.vectorize(k.f)(r, H).reshape(X.shape)
+    dA = (e[1] - e[0]) ** 2
+    gx = (fw * X).sum() * dA
+    gz = (fw * Z).sum() * dA
+    moment = (fw * X * X).sum() * dA
+    assert abs(gx) < 1e-6 * R and abs(gz) < 1e-6 * R  # relative to the support radius
+    assert abs(moment + 1.0) < 2e-3  # midpoint rule on the kink/edge: O(Δ²) ≈ 1e-3
+
+
+@pytest.mark.parametrize("name", KERNELS)
+def test_kernel_positive_compact_monotone(name):
+    # eqs 3-8 … 3-10: W > 0 inside the support, W = 0 outside, W decreasing with r
+    k = kernels.get(name)
+    r = np.linspace(0.0, k.SUPPORT * H * 0.999, 2001)
+    w = np.array([k.w(ri, H) for ri in r])
+    assert (w > 0).all()
+    assert (np.diff(w) < 0).all()
+    for q in (k.SUPPORT, k.SUPPORT + 1e-9, 3.0, 10.0):
+        assert k.w(q * H, H) == 0.0 and k.f(q * H, H) == 0.0
+
+
+@pytest.mark.parametrize("name", KERNELS)
+def test_gradient_factor_matches_derivative(name):
+    # f = (1/r) dW/dr: compare with a central difference, relative error < 1e-6
+    k = kernels.get(name)
+    for q in (0.1, 0.5, 0.99, 1.01, 1.5, 1.9):
+        r, d = q * H, 1e-7 * H
+        dwdr = (k.w(r + d, H) - k.w(r - d, H)) / (2 * d)
+        assert k.f(r, H) * r == pytest.approx(dwdr, rel=1e-6)
