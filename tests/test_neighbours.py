@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from sphflume.neighbours import CellList, Grid, brute_force_pairs, gather
+from sphflume.neighbours import REACH, CellList, Grid, brute_force_pairs, gather
 
 
 def _cell_list_pairs(x, z, radius, grid):
@@ -16,9 +16,9 @@ def _cell_list_pairs(x, z, radius, grid):
     ncx = grid.ncx
     for i in range(x.size):
         cz, cx = divmod(int(keys[i]), ncx)
-        for rz in (-1, 0, 1):
+        for rz in range(-REACH, REACH + 1):
             row = (cz + rz) * ncx + cx
-            for j in range(cl.cell_start[row - 1], cl.cell_start[row + 2]):
+            for j in range(cl.cell_start[row - REACH], cl.cell_start[row + REACH + 1]):
                 if j != i and (xs[i] - xs[j]) ** 2 + (zs[i] - zs[j]) ** 2 < radius ** 2:
                     pairs.add((int(perm[i]), int(perm[j])))
     return pairs
@@ -38,14 +38,15 @@ def test_random_points_match_brute_force(seed):
 
 def test_points_on_cell_edges_and_at_exact_radius():
     # particles exactly on cell boundaries (multiples of the cell size) and pairs exactly one
-    # cell apart: the search must find the same pairs as brute force
+    # support apart: the search must find the same pairs as brute force
     radius = 0.1
     grid = Grid.covering(0.0, 1.0, 0.0, 1.0, radius)
-    g = np.arange(0, 11) * radius  # on every cell edge
+    g = np.arange(0, 21) * (radius / REACH)  # on every cell edge
     X, Z = np.meshgrid(g, g)
     x = np.concatenate([X.ravel(), X.ravel() + 0.5 * radius, X.ravel() + radius * (1 - 1e-12)])
     z = np.concatenate([Z.ravel(), Z.ravel() + 0.99 * radius, Z.ravel()])
     keep = (x <= 1.0) & (z <= 1.0)
+    assert keep.sum() > 900
     x, z = x[keep], z[keep]
     pairs = brute_force_pairs(x, z, radius)
     assert _cell_list_pairs(x, z, radius, grid) == pairs and len(pairs) > 300

@@ -1,6 +1,7 @@
 """The SPH conservation equations as pair terms (thesis §3.2), reused by every backend.
 
-Convention: dx = xᵢ − xⱼ, dv = vᵢ − vⱼ, ∇ᵢWᵢⱼ = fw·(dx, dz).
+Convention: dx = xᵢ − xⱼ, dv = vᵢ − vⱼ, ∇ᵢWᵢⱼ = fw·(dx, dz), r2 = rᵢⱼ², and
+ir2 = 1/(rᵢⱼ² + η²) with η² = 0.01h² (computed once per pair by the loop and shared).
 """
 
 
@@ -15,6 +16,7 @@ def pressure_pair(pr2_i, pr2_j, dx, dz, fw):
     return s * dx, s * dz
 
 
-def courant_viscous_rate(h, dvx, dvz, dx, dz, r2, eta2):
-    """|h vᵢⱼ·xᵢⱼ / rᵢⱼ²| [m/s], the pair part of the Courant–viscous step (eq 3-25)."""
-    return abs(h * (dvx * dx + dvz * dz) / (r2 + eta2))
+def courant_viscous_rate(h, dvx, dvz, dx, dz, ir2):
+    """|h vᵢⱼ·xᵢⱼ / rᵢⱼ²| [m/s], the pair part of the Courant–viscous step (eq 3-25);
+    ir2 = 1/(rᵢⱼ² + η²)."""
+    return abs(h * (dvx * dx + dvz * dz) * ir2)

@@ -6,12 +6,13 @@ loops are built (:func:`build`), so no option is tested per pair: the chosen fun
 compile-time constants of the closure and LLVM inlines them.
 
 Particles must be sorted by cell (``neighbours``): the candidate neighbours of a particle in
-cell (ix, iz) are, for each of the rows iz−1, iz, iz+1, the contiguous run
-``cell_start[row + ix − 1] : cell_start[row + ix + 2]``.
+cell (ix, iz) are, for each of the rows iz−R … iz+R (R = ``neighbours.REACH``), the contiguous
+run ``cell_start[row + ix − R] : cell_start[row + ix + R + 1]``.
 """
 from __future__ import annotations
 
 import math
+import types
 from collections import namedtuple
 from functools import lru_cache
 
@@ -19,6 +20,7 @@ import numba as nb
 import numpy as np
 
 from . import diffusion, eos, equations, kernels, viscosity
+from .neighbours import REACH as R
 
 OPTS = dict(error_model="numpy", nogil=True)
 
@@ -27,8 +29,16 @@ OPTS = dict(error_model="numpy", nogil=True)
 Params = namedtuple("Params", "h mass rho0 b gamma c0 g alpha nu eta2 delta cs_sps ci_sps dp r2max")
 
 
+@lru_cache(maxsize=None)
 def _jit(fn):
-    return nb.njit(inline="never", **OPTS)(fn)
+    """Compile a plain formula function, and the plain formula functions it calls."""
+    g = dict(fn.__globals__)
+    for name in fn.__code__.co_names:
+        obj = g.get(name)
+        if isinstance(obj, types.FunctionType) and obj.__module__.startswith("sphflume."):
+            g[name] = _jit(obj)
+    fresh = types.FunctionType(fn.__code__, g, fn.__name__, fn.__defaults__, fn.__closure__)
+    return nb.njit(**OPTS)(fresh)
 
 
 _eos_pressure = _jit(eos.pressure)
@@ -36,12 +46,13 @@ _eos_sound = _jit(eos.sound_speed)
 
 
 @nb.njit(parallel=True, **OPTS)
-def state_pass(prm, rho, pr2, cs):
-    """p/ρ² [Pa·m⁶/kg²] and sound speed [m/s] of every particle (eq 3-31)."""
+def state_pass(prm, rho, pr2, cs, vol):
+    """p/ρ² [Pa·m⁶/kg²] (eq 3-31), sound speed [m/s] and volume m/ρ [m²] of every particle."""
     for i in nb.prange(rho.size):
         r = rho[i]
         pr2[i] = _eos_pressure(r, prm.rho0, prm.b, prm.gamma) / (r * r)
         cs[i] = _eos_sound(r, prm.rho0, prm.c0, prm.gamma)
+        vol[i] = prm.mass / r
 
 
 @nb.njit(parallel=True, **OPTS)
@@ -74,7 +85,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         stress = None
 
     @nb.njit(**OPTS)
-    def fluid_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs, txx, txz, tzz, cell_start, key, ncx):
+    def fluid_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs, vol, txx, txz, tzz, cell_start, key, ncx):
         xi, zi, vxi, vzi, rhoi = x[i], z[i], vx[i], vz[i], rho[i]
         pri, ci = pr2[i], cs[i]
         if use_sps:
@@ -88,21 +99,22 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         mu = 0.0
         cz = key // ncx
         cx = key - cz * ncx
-        for rz in range(-1, 2):
+        for rz in range(-R, R + 1):
             row = (cz + rz) * ncx + cx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
+            for j in range(cell_start[row - R], cell_start[row + R + 1]):
                 dx = xi - x[j]
                 dz = zi - z[j]
                 r2 = dx * dx + dz * dz
                 if r2 >= prm.r2max or j == i:
                     continue
                 fw = kf(math.sqrt(r2), h)
+                ir2 = 1.0 / (r2 + prm.eta2)
                 dvx = vxi - vx[j]
                 dvz = vzi - vz[j]
                 rhoj = rho[j]
-                volj = m / rhoj
+                volj = vol[j]
                 px, pz = pres_pair(pri, pr2[j], dx, dz, fw)
-                vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, fw, rhoi, rhoj, ci, cs[j])
+                vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rhoj, ci, cs[j])
                 if use_sps:
                     sx, sz = stress_pair(txi, tci, tzi, txx[j], txz[j], tzz[j], rhoi, rhoj, fw, dx, dz)
                 else:
@@ -111,20 +123,20 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 az += m * (pz + vza + sz)
                 dr += cont_pair(rhoi, volj, dvx, dvz, dx, dz, fw)
                 if kind[j] == 0:
-                    dr += diff_pair(prm, rhoi, rhoj, dz, r2, fw, volj)
-                mu = max(mu, cv_rate(h, dvx, dvz, dx, dz, r2, prm.eta2))
+                    dr += diff_pair(prm, rhoi, rhoj, dz, r2, ir2, fw, volj)
+                mu = max(mu, cv_rate(h, dvx, dvz, dx, dz, ir2))
         return ax, az - prm.g, dr, mu
 
     @nb.njit(**OPTS)
-    def boundary_particle(i, prm, x, z, vx, vz, rho, kind, cell_start, key, ncx):
+    def boundary_particle(i, prm, x, z, vx, vz, rho, kind, vol, cell_start, key, ncx):
         # DBC (Crespo et al. 2007): boundary particles obey continuity with the fluid around them
         xi, zi, vxi, vzi, rhoi = x[i], z[i], vx[i], vz[i], rho[i]
         dr = 0.0
         cz = key // ncx
         cx = key - cz * ncx
-        for rz in range(-1, 2):
+        for rz in range(-R, R + 1):
             row = (cz + rz) * ncx + cx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
+            for j in range(cell_start[row - R], cell_start[row + R + 1]):
                 if kind[j] != 0:
                     continue
                 dx = xi - x[j]
@@ -133,11 +145,11 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 if r2 >= prm.r2max:
                     continue
                 fw = kf(math.sqrt(r2), prm.h)
-                dr += cont_pair(rhoi, prm.mass / rho[j], vxi - vx[j], vzi - vz[j], dx, dz, fw)
+                dr += cont_pair(rhoi, vol[j], vxi - vx[j], vzi - vz[j], dx, dz, fw)
         return dr
 
     @nb.njit(parallel=True, **OPTS)
-    def interact(prm, x, z, vx, vz, rho, kind, pr2, cs, txx, txz, tzz, cell_start, keys, ncx,
+    def interact(prm, x, z, vx, vz, rho, kind, pr2, cs, vol, txx, txz, tzz, cell_start, keys, ncx,
                  ax, az, drho):
         """Rates of every particle: acceleration [m/s²] (fluid) and dρ/dt [kg/m³/s] (all).
         Returns (max |a|² over fluid [m²/s⁴], min over fluid of h/(cᵢ + maxⱼ|h vᵢⱼ·xᵢⱼ/r²|) [s])."""
@@ -145,7 +157,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         dtcv = np.inf
         for i in nb.prange(x.size):
             if kind[i] == 0:
-                a_x, a_z, d, mu = fluid_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs,
+                a_x, a_z, d, mu = fluid_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs, vol,
                                                  txx, txz, tzz, cell_start, np.int64(keys[i]), ncx)
                 ax[i] = a_x
                 az[i] = a_z
@@ -155,7 +167,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
             else:
                 ax[i] = 0.0
                 az[i] = 0.0
-                drho[i] = boundary_particle(i, prm, x, z, vx, vz, rho, kind, cell_start,
+                drho[i] = boundary_particle(i, prm, x, z, vx, vz, rho, kind, vol, cell_start,
                                             np.int64(keys[i]), ncx)
         return a2max, dtcv
 
@@ -173,9 +185,9 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 cz = key // ncx
                 cx = key - cz * ncx
                 uxx = uxz = uzx = uzz = 0.0
-                for rz in range(-1, 2):
+                for rz in range(-R, R + 1):
                     row = (cz + rz) * ncx + cx
-                    for j in range(cell_start[row - 1], cell_start[row + 2]):
+                    for j in range(cell_start[row - R], cell_start[row + R + 1]):
                         dx = xi - x[j]
                         dz = zi - z[j]
                         r2 = dx * dx + dz * dz

@@ -1,9 +1,9 @@
 """Cell-linked neighbour search, rebuilt every step, with particles sorted by cell.
 
-The grid has square cells of side ≥ the kernel support and one empty cell of padding on
-each side, so a 3 × 3 block of cells around any particle is always inside the grid. Cells
+The grid has square cells of side support/REACH and REACH empty cells of padding on each
+side, so the (2·REACH + 1)² block of cells around any particle is always inside the grid. Cells
 are numbered row by row (``key = iz·ncx + ix``) and the particles are physically reordered
-by key (a stable counting sort, linear in N): the three cells of one grid row are then one
+by key (a stable counting sort, linear in N): the 2·REACH + 1 cells of one grid row are then one
 contiguous run of particles, and the pair loops read neighbours straight from memory,
 without an index array.
 """
@@ -17,10 +17,16 @@ import numpy as np
 
 JIT = dict(cache=True, error_model="numpy", nogil=True)
 
+#: Cells per support radius. With cells of side support/REACH, the candidates of a particle
+#: are the (2·REACH + 1)² cells around it. REACH = 2 scans 25 h² of area for a 4π h² support
+#: instead of 36 h², but measured 5–7 % slower on the benchmark (more, shorter runs and a
+#: 4× larger grid to sort), so it stays 1.
+REACH = 1
+
 
 @dataclass(frozen=True)
 class Grid:
-    """Cell grid: origin [m], cell size [m], cell counts including the padding."""
+    """Cell grid: origin [m], cell size [m], cell counts including REACH cells of padding."""
     x0: float
     z0: float
     cell: float
@@ -29,11 +35,11 @@ class Grid:
 
     @classmethod
     def covering(cls, xmin, xmax, zmin, zmax, support_radius):
-        """A grid over [xmin, xmax] × [zmin, zmax] with cells of at least ``support_radius``."""
-        cell = float(support_radius)
-        ncx = int(math.ceil((xmax - xmin) / cell)) + 3
-        ncz = int(math.ceil((zmax - zmin) / cell)) + 3
-        return cls(xmin - cell, zmin - cell, cell, ncx, ncz)
+        """A grid over [xmin, xmax] × [zmin, zmax] whose REACH cells span ``support_radius``."""
+        cell = float(support_radius) / REACH
+        ncx = int(math.ceil((xmax - xmin) / cell)) + 2 * REACH + 1
+        ncz = int(math.ceil((zmax - zmin) / cell)) + 2 * REACH + 1
+        return cls(xmin - REACH * cell, zmin - REACH * cell, cell, ncx, ncz)
 
     @property
     def ncells(self):
@@ -47,8 +53,8 @@ def cell_keys(x, z, x0, z0, inv_cell, ncx, ncz, keys):
     for i in nb.prange(x.size):
         ix = int(math.floor((x[i] - x0) * inv_cell))
         iz = int(math.floor((z[i] - z0) * inv_cell))
-        ix = min(max(ix, 1), ncx - 2)
-        iz = min(max(iz, 1), ncz - 2)
+        ix = min(max(ix, REACH), ncx - 1 - REACH)
+        iz = min(max(iz, REACH), ncz - 1 - REACH)
         keys[i] = np.uint32(iz * ncx + ix)
 
 

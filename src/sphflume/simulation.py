@@ -101,6 +101,7 @@ class Simulation:
         self.rates = Rates(np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(n, dtype))
         self._pr2 = np.zeros(n, dtype)
         self._cs = np.zeros(n, dtype)
+        self._vol = np.zeros(n, dtype)
         m = n if self.loops.uses_sps else 1
         self._tau = [np.zeros(m, dtype) for _ in range(3)]
         self._keys_sorted = np.empty(n, np.uint32)
@@ -124,13 +125,13 @@ class Simulation:
         p.reorder(perm)
         keys = self._keys_sorted
         gather(c.keys, perm, keys)  # cell keys in the new order
-        loops.state_pass(prm, p.rho, self._pr2, self._cs)
+        loops.state_pass(prm, p.rho, self._pr2, self._cs, self._vol)
         txx, txz, tzz = self._tau
         if self.loops.uses_sps:
             self.loops.sps_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys,
                                 c.grid.ncx, txx, txz, tzz)
         r.a2max, r.dt_cv = self.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self._pr2,
-                                               self._cs, txx, txz, tzz, c.cell_start, keys,
+                                               self._cs, self._vol, txx, txz, tzz, c.cell_start, keys,
                                                c.grid.ncx, r.ax, r.az, r.drho)
         self.evaluations += 1
         return r

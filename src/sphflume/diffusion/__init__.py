@@ -1,7 +1,7 @@
 """δ-SPH density diffusion terms, one per module, chosen by ``scheme.density_diffusion``.
 
-Each module defines ``pair(prm, rho_i, rho_j, dz, r2, fw, vol_j)``, the contribution of a
-fluid neighbour j to dρᵢ/dt [kg/m³/s]; dz = zᵢ − zⱼ, vol_j = mⱼ/ρⱼ. The terms act between
+Each module defines ``pair(prm, rho_i, rho_j, dz, r2, ir2, fw, vol_j)``, the contribution of a
+fluid neighbour j to dρᵢ/dt [kg/m³/s]; dz = zᵢ − zⱼ, ir2 = 1/(r² + η²), vol_j = mⱼ/ρⱼ. The terms act between
 fluid particles only (as DualSPHysics' DDT and DDT2): boundary particles are excluded.
 ``none`` is a null object whose term is zero, so the loop has no ``if enabled`` branch.
 """

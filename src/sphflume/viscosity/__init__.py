@@ -1,8 +1,8 @@
 """Viscosity models, one per module, chosen by ``scheme.viscosity`` in the case file.
 
-Each module defines ``pair(prm, dvx, dvz, dx, dz, r2, fw, rho_i, rho_j, c_i, c_j)``, the
+Each module defines ``pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rho_i, rho_j, c_i, c_j)``, the
 acceleration on particle i per unit mass of neighbour j [m/s² per kg] as a tuple (ax, az),
-with dx = xᵢ − xⱼ, dv = vᵢ − vⱼ and fw the kernel gradient factor (∇ᵢW = fw·(dx, dz)).
+with dx = xᵢ − xⱼ, dv = vᵢ − vⱼ, ir2 = 1/(r² + η²) and fw the kernel gradient factor (∇ᵢW = fw·(dx, dz)).
 ``USES_SPS`` says whether the loop must also evaluate the sub-particle-scale stress.
 """
 from . import artificial, laminar, laminar_sps
