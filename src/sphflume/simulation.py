@@ -173,13 +173,13 @@ class Simulation:
         t_compile = time.perf_counter()
         self.evaluate()  # compiles the loops, outside the timed stepping
         compile_s = time.perf_counter() - t_compile
-        self.watch.check(self.particles, 0.0, 0, self.dt_cfl0)
-        self._due()
         status, diagnosis, details = "completed", "", {}
         wall0 = time.perf_counter()
         with _progress(self.progress, self.case.name, self.end_time) as bar:
             last_bar = 0.0
             try:
+                self.watch.check(self.particles, 0.0, 0, math.inf)  # the initial state itself
+                self._due()
                 while self.t < self.end_time - 1e-12:
                     dt = self.integrator.step(self)
                     self.t += dt

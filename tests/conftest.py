@@ -1,0 +1,36 @@
+"""Shared helpers: small cases built in code, and the measurements the physics tests take."""
+import numpy as np
+import pytest
+
+import sphflume
+from sphflume.case import case_from_dict
+from sphflume.loops import pressure_field
+
+
+def make_case(**sections):
+    """A case dict with sensible defaults, overridden section by section."""
+    raw = dict(name="test", domain=dict(x=[0.0, 1.0], z=[0.0, 0.8]),
+               resolution=dict(dx=0.02, coef_dx=1.4142136), eos=dict(coef_sound=10.0),
+               scheme=dict(), time=dict(end=0.1, output_interval=0.1),
+               fluid_regions=[dict(type="still_water", level=0.5)],
+               solids=[dict(type="tank", x=[0.0, 1.0], z=[0.0, 0.8])])
+    for k, v in sections.items():
+        raw[k] = v
+    return case_from_dict(raw, "<test>")
+
+
+def fluid_pressure(sim):
+    """(x, z, p) of the fluid particles [m, m, Pa]."""
+    p = sim.particles
+    pr = np.empty(p.n)
+    pressure_field(sim.params, p.rho, pr)
+    fl = p.kind == 0
+    return p.x[fl].copy(), p.z[fl].copy(), pr[fl]
+
+
+@pytest.fixture
+def tmp_out(tmp_path):
+    return tmp_path / "out"
+
+
+__all__ = ["make_case", "fluid_pressure", "sphflume"]

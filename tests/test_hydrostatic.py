@@ -1,0 +1,84 @@
+"""Still water in a tank: the pressure is hydrostatic, the surface flat, the water at rest."""
+import numpy as np
+import pytest
+
+import sphflume
+from conftest import fluid_pressure, make_case
+
+RHO, G = 1000.0, 9.81
+
+
+def _settle(tmp_out, depth, dx, t_end, t_avg, h_rule=None, **scheme):
+    case = make_case(domain=dict(x=[0.0, 1.0], z=[0.0, depth + 0.3]),
+                     resolution=dict(dx=dx, **(h_rule or dict(coef_dx=1.4142136))),
+                     eos=dict(coef_sound=20.0),
+                     scheme=scheme,
+                     time=dict(end=t_end, output_interval=t_end),
+                     fluid_regions=[dict(type="still_water", level=depth)],
+                     solids=[dict(type="tank", x=[0.0, 1.0], z=[0.0, depth + 0.3])])
+    sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
+    samples = []
+
+    def probe(s):
+        if s.t < t_avg:
+            return
+        x, z, p = fluid_pressure(s)
+        inner = z < depth - 3 * s.params.h  # the kernel is truncated near the free surface
+        slope, p_bottom = np.polyfit(z[inner], p[inner], 1)
+        fl = s.particles.kind == 0
+        v2 = s.particles.vx[fl] ** 2 + s.particles.vz[fl] ** 2
+        cols = np.floor(x / dx).astype(int)
+        tops = np.full(cols.max() + 1, -np.inf)
+        np.maximum.at(tops, cols, z)
+        samples.append((p_bottom, slope, v2.max(), tops.max() - tops.min(), tops.mean()))
+
+    sim.add_callback(probe, 0.02)
+    info = sim.run().info
+    assert info["status"] == "completed"
+    return np.array(samples), sim
+
+
+# Why these tolerances: with uniform mass on a uniform lattice, the symmetric SPH pressure
+# gradient of eq 3-13 carries a consistency error of about (1 − M) + 2Δρ/ρ, M = 0.992 being
+# the lattice moment of Wendland at h = √2·dx and Δρ/ρ ≈ g d/c0² = 0.25 % at c0 = 20√(gd):
+# the water settles about 1.3 % above ρ g d and rings (acoustically, ±1 %) about that level,
+# so the *time-mean* bottom pressure over the settled second is what is held to 2 %.
+@pytest.mark.parametrize("integrator", ["symplectic", "verlet"])
+def test_hydrostatic_tank_issue_case(tmp_out, integrator):
+    depth, dx = 0.5, 0.01
+    s, sim = _settle(tmp_out, depth, dx, t_end=1.5, t_avg=0.5, integrator=integrator)
+    p_bottom = s[:, 0].mean()
+    assert abs(p_bottom / (RHO * G * depth) - 1) < 0.02, p_bottom / (RHO * G * depth)
+    assert abs(-s[:, 1].mean() / (RHO * G) - 1) < 0.02  # the gradient is ρg too
+    # flat: top particle of every column within dx/2 of every other, at every sample
+    assert s[:, 3].max() < dx / 2
+    # at rest: |v| below 1 % of the celerity √(g d) = 2.2 m/s (acoustic ringing is ~mm/s)
+    assert s[:, 2].max() ** 0.5 < 0.01 * np.sqrt(G * depth)
+    # mass is exactly the mass that was put in: N_fluid · ρ0 dx dz, every particle still there
+    assert sim.particles.n_fluid == 5000
+    assert np.array_equal(np.sort(sim.particles.pid), np.arange(sim.particles.n))
+
+
+# (scheme, smoothing-length rule, velocity bound as a fraction of √(g d))
+OPTIONS = {
+    # the cubic spline is used at SPHysics' h = 0.92·√(dx² + dz²); a square lattice is not its
+    # equilibrium (unlike Wendland's), so the particles rearrange at a few cm/s while the
+    # pressure stays hydrostatic: the bound is 5 % of √(g d) for it, 1 % for the others
+    "cubic_spline": (dict(kernel="cubic_spline"), dict(coef_h=0.92), 0.05),
+    "laminar+molteni": (dict(viscosity="laminar", density_diffusion="molteni"), None, 0.01),
+    "laminar_sps+fourtakas": (dict(viscosity="laminar_sps", density_diffusion="fourtakas"), None, 0.01),
+    "float32": (dict(precision="float32"), None, 0.01),
+}
+
+
+@pytest.mark.parametrize("name", list(OPTIONS))
+def test_hydrostatic_every_option(tmp_out, name):
+    # coarse (dx = 0.02, 25 layers of water) so that every option is covered in CI time;
+    # pressure tolerance 3 %: at this depth resolution the surface layer (3h thick, where the
+    # kernel is truncated) is 17 % of the column and the fit below it has fewer points
+    scheme, h_rule, v_bound = OPTIONS[name]
+    depth, dx = 0.5, 0.02
+    s, _ = _settle(tmp_out, depth, dx, t_end=1.0, t_avg=0.4, h_rule=h_rule, **scheme)
+    assert abs(s[:, 0].mean() / (RHO * G * depth) - 1) < 0.03, s[:, 0].mean() / (RHO * G * depth)
+    assert s[:, 3].max() < dx / 2
+    assert s[:, 2].max() ** 0.5 < v_bound * np.sqrt(G * depth)

@@ -1,0 +1,59 @@
+"""What a run writes: VTU frames on schedule, a PVD collection, run.json; mass conservation."""
+import json
+
+import numpy as np
+
+import sphflume
+from conftest import make_case
+from sphflume.cli import main
+
+
+def test_frames_run_json_and_mass(tmp_out):
+    case = make_case(time=dict(end=0.1, output_interval=0.025))
+    sim = sphflume.Simulation(case, out_dir=tmp_out, progress=False)
+    x0 = sim.particles.in_original_order("x")
+    n_f, mass = sim.particles.n_fluid, sim.fluid_mass()
+    res = sim.run()
+    # frames at t = 0, 0.025, …, 0.1: five, each within one time step after its schedule
+    times = [t for t, _ in res.frames]
+    assert len(times) == 5
+    dt_max = res.info["dt"]["max"]
+    for k, t in enumerate(times):
+        assert 0.025 * k <= t + 1e-12 < 0.025 * k + dt_max + 1e-12
+    first = res.frame(0)
+    # the frame holds the case's particles in their original order
+    np.testing.assert_array_equal(first["points"][:, 0], x0)
+    assert set(first) >= {"points", "velocity", "density", "pressure", "type", "id"}
+    assert (first["type"] == 0).sum() == n_f
+    # initial pressure is hydrostatic: p = ρ0 g (0.5 − z) at the particle centres, to 0.1 %
+    fl = first["type"] == 0
+    p_exact = 1000 * 9.81 * (0.5 - first["points"][fl, 2])
+    assert np.allclose(first["pressure"][fl], p_exact, rtol=1e-3, atol=1.0)
+    info = json.loads((tmp_out / "run.json").read_text())
+    assert info["status"] == "completed" and info["steps"] > 0
+    assert info["particles"]["fluid"] == n_f and info["particles"]["total"] == sim.particles.n
+    assert info["particle_steps_per_s"] > 0 and info["case"]["name"] == "test"
+    # mass is carried by particles that are never created or destroyed: exactly conserved,
+    # and every original particle is still present exactly once after all the reorders
+    last = res.frame(-1)
+    assert (last["type"] == 0).sum() * sim.params.mass == mass
+    np.testing.assert_array_equal(np.sort(last["id"]), np.arange(sim.particles.n))
+
+
+def test_cli_run_and_cases(tmp_path, capsys):
+    assert main(["cases"]) == 0
+    out = capsys.readouterr().out
+    assert "dambreak" in out and "hydrostatic" in out
+    rc = main(["run", "hydrostatic", "--out", str(tmp_path / "o"), "--end-time", "0.02", "--threads", "1",
+               "--set", "resolution.dx=0.04"])
+    assert rc == 0
+    info = json.loads((tmp_path / "o" / "run.json").read_text())
+    assert info["machine"]["threads"] == 1 and abs(info["t_end"] - 0.02) < 1e-3
+    assert info["case"]["resolution"]["dx"] == 0.04
+    assert (tmp_path / "o" / "particles.pvd").exists()
+
+
+def test_every_builtin_case_validates_and_builds(capsys):
+    for name in sphflume.builtin_cases():
+        assert main(["check", name]) == 0
+    assert capsys.readouterr().out.count(": ok") == len(sphflume.builtin_cases())

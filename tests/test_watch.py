@@ -1,0 +1,81 @@
+"""A run that goes unstable stops at once, says which particle, where and why, and leaves
+everything it wrote readable."""
+import json
+
+import numpy as np
+import pytest
+
+import sphflume
+from conftest import make_case
+from sphflume.cli import main
+
+
+def _run_expect_unstable(case, tmp_out):
+    sim = sphflume.Simulation(case, out_dir=tmp_out, progress=False)
+    with pytest.raises(sphflume.Unstable) as err:
+        sim.run()
+    info = json.loads((tmp_out / "run.json").read_text())
+    assert info["status"] == "unstable" and info["diagnosis"] == err.value.diagnosis
+    res = sphflume.read_results(tmp_out)
+    assert len(res.frames) >= 1
+    for k in range(len(res.frames)):  # every frame written, the last (unstable) one included
+        assert res.frame(k)["points"].shape == (sim.particles.n, 3)
+    return err.value, info, sim
+
+
+def test_fluid_leaving_the_domain(tmp_out):
+    # water thrown upwards at 4 m/s out of an open tank: it crosses the domain top (z = 0.8 m)
+    # after about 0.1 s; ballistic flight from z ≈ 0.5 m reaches 0.8 m at t ≈ 0.08 s
+    case = make_case(fluid_regions=[dict(type="box", x=[0.3, 0.7], z=[0.3, 0.5], velocity=[0.0, 4.0])],
+                     time=dict(end=1.0, output_interval=0.02))
+    err, info, sim = _run_expect_unstable(case, tmp_out)
+    d = err.details
+    assert d["reason"] == "fluid particle left the domain" and d["kind"] == "fluid"
+    assert d["z"] > 0.8 and 0.05 < d["t"] < 0.15
+    assert f"particle {d['particle']}" in err.diagnosis and "(x, z)" in err.diagnosis
+
+
+def test_density_out_of_band(tmp_out):
+    # c0 = 1 m/s under 0.5 m of water: the hydrostatic density at the bottom is already
+    # ρ0 (1 + 7ρ0 g d/(ρ0 c0²))^(1/7) = 1.66 ρ0, past the default 1.3 ρ0 bound: the watch
+    # must catch it in the initial state, before any step, and still write what it found
+    case = make_case(eos=dict(c0=1.0), time=dict(end=2.0, output_interval=0.05))
+    err, info, _ = _run_expect_unstable(case, tmp_out)
+    assert err.details["reason"] == "density outside the allowed band"
+    assert err.details["rho"] > 1300.0 and err.details["step"] == 0
+
+
+def test_time_step_floor(tmp_out):
+    # a floor above the CFL step (0.2·h/c0 ≈ 2.6e-4 s here) must stop the first step
+    case = make_case(stability=dict(dt_min=1e-2))
+    err, info, _ = _run_expect_unstable(case, tmp_out)
+    assert err.details["reason"] == "time step collapsed" and err.details["step"] == 1
+
+
+def test_cli_reports_instability_without_traceback(tmp_path, capsys):
+    p = tmp_path / "c.toml"
+    p.write_text("""name = "throw"
+[domain]
+x = [0.0, 1.0]
+z = [0.0, 0.8]
+[resolution]
+dx = 0.02
+coef_dx = 1.4142136
+[eos]
+coef_sound = 10.0
+[time]
+end = 1.0
+output_interval = 0.05
+[[fluid_regions]]
+type = "box"
+x = [0.3, 0.7]
+z = [0.3, 0.5]
+velocity = [0.0, 4.0]
+[[solids]]
+type = "tank"
+x = [0.0, 1.0]
+z = [0.0, 0.8]
+""")
+    rc = main(["run", str(p), "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert rc == 3 and "left the domain" in err and "Traceback" not in err
