@@ -1,0 +1,106 @@
+"""Checks against exact solutions, at the resolutions of the tests and finer, with the numbers
+written out (the tests assert these; this prints them). Results: validation/RESULTS.md.
+
+    python validation/analytic.py [--fine]
+"""
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from conftest import make_case, fluid_pressure  # noqa: E402
+
+import sphflume  # noqa: E402
+from sphflume.analytic import ritter_front, stoker  # noqa: E402
+
+G = 9.81
+
+
+def hydrostatic(dx, integrator="symplectic", t_end=1.5, t_avg=0.5):
+    depth = 0.5
+    case = make_case(domain=dict(x=[0.0, 1.0], z=[0.0, 0.8]), resolution=dict(dx=dx, coef_dx=1.4142136),
+                     eos=dict(coef_sound=20.0), scheme=dict(integrator=integrator),
+                     time=dict(end=t_end, output_interval=t_end))
+    sim = sphflume.Simulation(case, out_dir="/tmp/val_hs", write_vtk=False, progress=False)
+    s = []
+
+    def probe(sim):
+        if sim.t >= t_avg:
+            x, z, p = fluid_pressure(sim)
+            inner = z < depth - 3 * sim.params.h
+            slope, p0 = np.polyfit(z[inner], p[inner], 1)
+            s.append((p0, slope))
+    sim.add_callback(probe, 0.02)
+    t0 = time.time()
+    sim.run()
+    s = np.array(s)
+    return dict(check="hydrostatic", dx=dx, integrator=integrator, particles=sim.particles.n,
+                p_bottom_over_rho_g_d=float(s[:, 0].mean() / (1000 * G * depth)),
+                p_bottom_range=[float(s[:, 0].min() / (1000 * G * depth)), float(s[:, 0].max() / (1000 * G * depth))],
+                gradient_over_rho_g=float(-s[:, 1].mean() / (1000 * G)), wall_s=round(time.time() - t0, 1))
+
+
+def stoker_check(dx, d0=0.15, d1=0.045, x0=1.0, t_end=1.0):
+    hm, um, S = stoker(d0, d1, G)
+    case = make_case(domain=dict(x=[0.0, 3.0], z=[0.0, 0.4]), resolution=dict(dx=dx, coef_dx=1.4142136),
+                     eos=dict(coef_sound=10.0), scheme=dict(integrator="verlet", alpha=0.02),
+                     time=dict(end=t_end, output_interval=t_end),
+                     fluid_regions=[dict(type="box", x=[0.0, x0], z=[0.0, d0]), dict(type="box", x=[x0, 3.0], z=[0.0, d1])],
+                     solids=[dict(type="tank", x=[0.0, 3.0], z=[0.0, 0.4])])
+    sim = sphflume.Simulation(case, out_dir="/tmp/val_st", write_vtk=False, progress=False)
+    rec = []
+
+    def probe(s):
+        if s.t < 0.5 - 1e-9:
+            return
+        p = s.particles
+        fl = p.kind == 0
+        edges = np.arange(0.0, 3.0 + dx, dx)
+        idx = np.clip(np.digitize(p.x[fl], edges) - 1, 0, edges.size - 2)
+        top = np.zeros(edges.size - 1)
+        np.maximum.at(top, idx, p.z[fl] + 0.5 * dx)
+        xc = 0.5 * (edges[1:] + edges[:-1])
+        ahead = np.nonzero((xc > x0) & (top > 0.5 * (hm + d1)))[0]
+        plateau = (xc > x0 + 0.1) & (xc < x0 + 0.7 * S * s.t)
+        rec.append((s.t, xc[ahead.max()], np.median(top[plateau])))
+    sim.add_callback(probe, 0.02)
+    t0 = time.time()
+    sim.run()
+    t, xb, pl = np.array(rec).T
+    speed = np.polyfit(t, xb, 1)[0]
+    return dict(check="stoker", dx=dx, d1_over_d0=d1 / d0, particles=sim.particles.n,
+                bore_speed=float(speed), bore_speed_exact=S, bore_speed_error=float(speed / S - 1),
+                plateau_depth=float(pl.mean()), plateau_exact=hm, plateau_error=float(pl.mean() / hm - 1),
+                wall_s=round(time.time() - t0, 1))
+
+
+def ritter_check(dx, d0=0.3, x0=0.3, t_end=0.5):
+    case = make_case(domain=dict(x=[0.0, 2.0], z=[0.0, 0.5]), resolution=dict(dx=dx, coef_dx=1.4142136),
+                     eos=dict(coef_sound=10.0), time=dict(end=t_end, output_interval=t_end),
+                     fluid_regions=[dict(type="box", x=[0.0, x0], z=[0.0, d0])],
+                     solids=[dict(type="tank", x=[0.0, 2.0], z=[0.0, 0.5])])
+    sim = sphflume.Simulation(case, out_dir="/tmp/val_ri", write_vtk=False, progress=False)
+    rec = []
+    sim.add_callback(lambda s: rec.append((s.t, s.particles.x[s.particles.kind == 0].max())), 0.005)
+    sim.run()
+    t, f = np.array(rec).T
+    r = ritter_front(t, d0, G, x0)
+    return dict(check="ritter", dx=dx, particles=sim.particles.n,
+                max_lead_over_ritter_m=float((f - r).max()),
+                front_fraction_of_ritter_at_end=float((f[-1] - x0) / (r[-1] - x0)))
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--fine", action="store_true", help="also run at half the test spacing")
+    a = ap.parse_args()
+    runs = [lambda: hydrostatic(0.01), lambda: hydrostatic(0.01, "verlet"), lambda: stoker_check(0.0075),
+            lambda: ritter_check(0.01)]
+    if a.fine:
+        runs += [lambda: hydrostatic(0.005), lambda: stoker_check(0.00375), lambda: ritter_check(0.005)]
+    for run in runs:
+        print(json.dumps(run()), flush=True)
