@@ -22,7 +22,10 @@ import numpy as np
 from . import diffusion, eos, equations, kernels, viscosity
 from .neighbours import REACH as R
 
-OPTS = dict(error_model="numpy", nogil=True)
+# fastmath without 'nnan'/'ninf': sums may be reassociated (neighbour order is arbitrary anyway)
+# and divisions by loop constants become multiplications, but NaN and infinity still propagate
+# to the stability watch. Measured: interact 12.4 → 9.0 ms at 86k particles (bench/RESULTS.md).
+OPTS = dict(error_model="numpy", nogil=True, fastmath={"arcp", "contract", "reassoc", "nsz"})
 
 #: Constants of a run, computed once (all SI): h, particle mass, ρ0, B, γ, c0, g, α, ν,
 #: η² = 0.01h², δ, Smagorinsky Cs, blending CI, Δ = particle spacing, (support·h)².
