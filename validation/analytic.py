@@ -71,9 +71,12 @@ def stoker_check(dx, d0=0.15, d1=0.045, x0=1.0, t_end=1.0):
     t0 = time.time()
     sim.run()
     t, xb, pl = np.array(rec).T
-    speed = np.polyfit(t, xb, 1)[0]
+    late = t >= 0.6 - 1e-9
+    mean_speed = float(np.mean((xb[late] - x0) / t[late]))  # distance run since the break / time
+    slope = float(np.polyfit(t[late], xb[late], 1)[0])      # instantaneous speed, still converging
     return dict(check="stoker", dx=dx, d1_over_d0=d1 / d0, particles=sim.particles.n,
-                bore_speed=float(speed), bore_speed_exact=S, bore_speed_error=float(speed / S - 1),
+                bore_speed_exact=S, mean_bore_speed=mean_speed, mean_bore_speed_error=mean_speed / S - 1,
+                late_slope=slope, late_slope_error=slope / S - 1,
                 plateau_depth=float(pl.mean()), plateau_exact=hm, plateau_error=float(pl.mean() / hm - 1),
                 wall_s=round(time.time() - t0, 1))
 
