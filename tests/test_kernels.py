@@ -70,3 +70,19 @@ def test_gradient_factor_matches_derivative(name):
         r, d = q * H, 1e-7 * H
         dwdr = (k.w(r + d, H) - k.w(r - d, H)) / (2 * d)
         assert k.f(r, H) * r == pytest.approx(dwdr, rel=1e-6)
+
+
+def test_tait_eos_consistency():
+    # eq 3-31 and its inverse agree, the two sound-speed forms agree, and the e-form keeps
+    # small pressures exact (1 Pa under B = 2.8e5 Pa: relative error < 1e-9 even though
+    # (ρ/ρ0)^7 − 1 would lose half its digits)
+    from sphflume import eos
+    rho0, c0, gamma = 1000.0, 20.0, 7.0
+    b = eos.tait_b(rho0, c0, gamma)
+    for p in (1.0, 1e3, 5e4, -2e3):
+        rho = eos.density(p, rho0, b, gamma)
+        assert eos.pressure(rho, rho0, b, gamma) == pytest.approx(p, rel=1e-9)
+        assert eos.sound_speed_at_pressure(p, rho, rho0, c0, b) == pytest.approx(
+            eos.sound_speed(rho, rho0, c0, gamma), rel=1e-12)
+    assert eos.hydrostatic_density(0.5, rho0, 9.81, b, gamma) == pytest.approx(
+        rho0 * (1 + rho0 * 9.81 * 0.5 / b) ** (1 / gamma), rel=1e-14)

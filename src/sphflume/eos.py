@@ -14,6 +14,12 @@ def pressure(rho, rho0, b, gamma):
     return b * math.expm1(gamma * math.log1p((rho - rho0) / rho0))
 
 
+def sound_speed_at_pressure(p, rho, rho0, c0, b):
+    """c = c0 √((1 + p/B)/(ρ/ρ0)) [m/s]: the same c as ``sound_speed`` (since
+    (ρ/ρ0)^γ = 1 + p/B), from a pressure already known, with one square root."""
+    return c0 * math.sqrt((1.0 + p / b) * rho0 / rho)
+
+
 def density(p, rho0, b, gamma):
     """Inverse of eq 3-31: ρ = ρ0 (1 + p/B)^(1/γ) [kg/m³]."""
     return rho0 * math.exp(math.log1p(p / b) / gamma)

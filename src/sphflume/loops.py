@@ -45,7 +45,7 @@ def _jit(fn):
 
 
 _eos_pressure = _jit(eos.pressure)
-_eos_sound = _jit(eos.sound_speed)
+_eos_sound = _jit(eos.sound_speed_at_pressure)
 
 
 @nb.njit(parallel=True, **OPTS)
@@ -53,8 +53,9 @@ def state_pass(prm, rho, pr2, cs, vol):
     """p/ρ² [Pa·m⁶/kg²] (eq 3-31), sound speed [m/s] and volume m/ρ [m²] of every particle."""
     for i in nb.prange(rho.size):
         r = rho[i]
-        pr2[i] = _eos_pressure(r, prm.rho0, prm.b, prm.gamma) / (r * r)
-        cs[i] = _eos_sound(r, prm.rho0, prm.c0, prm.gamma)
+        p = _eos_pressure(r, prm.rho0, prm.b, prm.gamma)
+        pr2[i] = p / (r * r)
+        cs[i] = _eos_sound(p, r, prm.rho0, prm.c0, prm.b)
         vol[i] = prm.mass / r
 
 
