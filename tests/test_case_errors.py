@@ -71,6 +71,13 @@ CASES = [
     ("density_band_reversed", "[time]", "[stability]\nrho_min = 1.2\n[time]", "stability.rho_min", "less than 1"),
     ("bad_toml", "[domain]", "[domain", "", "not valid TOML"),
     ("delta_without_diffusion", 'kernel = "wendland_c2"', 'kernel = "wendland_c2"\ndensity_diffusion = "none"\ndelta = 0.1', "scheme", "delta applies"),
+    ("gauge_outside_domain", 'name = "t"', 'name = "t"\ngauge_interval = 0.01\ngauges = [{name = "g1", x = 3.0}]',
+     "", "gauges[0] (g1): x = 3.0 is outside the domain"),
+    ("gauges_without_interval", 'name = "t"', 'name = "t"\ngauges = [{name = "g1", x = 0.5}]', "", "gauge_interval"),
+    ("solitary_wave_too_high", "[[solids]]", '[[wavemakers]]\ntype = "goring_piston"\nx = 0.0\nz = [0.0, 0.8]\n'
+     'wave_height = 0.5\ndepth = 0.5\n[[solids]]', "wavemakers[0]", "breaks above"),
+    ("board_overlaps_wall", "[[solids]]", '[[wavemakers]]\ntype = "goring_piston"\nx = 0.0\nz = [0.0, 0.8]\n'
+     'wave_height = 0.1\ndepth = 0.5\n[[solids]]', "wavemakers[0]", "overlaps a solid"),
     ("reserved_source", 'name = "t"', 'name = "t"\nsource = "x"', "source", "reserved"),
 ]
 

@@ -65,6 +65,8 @@ class Resolution(_Strict):
     dz: float | None = Field(None, gt=0, description="particle spacing along z [m]; default dx")
     coef_h: float | None = Field(None, gt=0)
     coef_dx: float | None = Field(None, gt=0)
+    anchor: Pair | None = Field(None, description="a lattice corner [m] (walls on lattice lines sit "
+                                "exactly); default: the domain's lower-left corner")
 
     @model_validator(mode="after")
     def _one_h_rule(self):
@@ -219,6 +221,35 @@ class SolidPolygon(_Strict):
 Solid = Annotated[Union[Tank, SolidBox, SolidPolygon], Field(discriminator="type")]
 
 
+class GoringPistonMaker(_Strict):
+    """Piston wavemaker for a solitary wave (Goring 1978, thesis eqs 5-6 … 5-11). The board's
+    face starts at ``x`` and spans ``z``; its boundary layers lie behind the face (x smaller)."""
+    type: Literal["goring_piston"]
+    x: float
+    z: Pair
+    wave_height: float = Field(gt=0, description="target solitary wave height H [m]")
+    depth: float = Field(gt=0, description="still-water depth h at the board [m]")
+    start: float = Field(0.0, ge=0, description="time the stroke starts [s]")
+    _check = field_validator("z")(lambda v: _ordered(v))
+
+    @model_validator(mode="after")
+    def _ratio(self):
+        if not self.wave_height / self.depth <= 0.78:
+            raise ValueError(f"wave_height/depth = {self.wave_height / self.depth:.3g}: a solitary wave "
+                             "breaks above H/h ≈ 0.78")
+        return self
+
+
+Wavemaker = Annotated[Union[GoringPistonMaker], Field(discriminator="type")]
+
+
+class WaveGauge(_Strict):
+    """Free-surface elevation at x: the highest z where the kernel-interpolated fluid fraction
+    Σ Vⱼ W(r − rⱼ) reaches 0.5."""
+    name: str = Field(min_length=1)
+    x: float
+
+
 class Case(_Strict):
     """A validated case. ``source`` is the file it came from (for error messages)."""
     name: str = Field(min_length=1)
@@ -233,6 +264,9 @@ class Case(_Strict):
     stability: Stability = Stability()
     fluid_regions: list[FluidRegion] = Field(min_length=1)
     solids: list[Solid] = Field(min_length=1)
+    wavemakers: list[Wavemaker] = []
+    gauges: list[WaveGauge] = []
+    gauge_interval: float | None = Field(None, gt=0, description="sampling interval of the gauges [s]")
     source: str = "<memory>"
 
     @model_validator(mode="after")
@@ -243,6 +277,14 @@ class Case(_Strict):
             raise ValueError("resolution.dx/dz: spacing is coarser than a quarter of the domain")
         if self.time.output_interval > self.time.end:
             raise ValueError("time.output_interval: longer than time.end")
+        names = [g.name for g in self.gauges]
+        if len(set(names)) != len(names):
+            raise ValueError("gauges: two gauges share a name")
+        for k, g in enumerate(self.gauges):
+            if not x0 <= g.x <= x1:
+                raise ValueError(f"gauges[{k}] ({g.name}): x = {g.x} is outside the domain x = [{x0}, {x1}]")
+        if self.gauges and self.gauge_interval is None:
+            raise ValueError("gauge_interval: required when gauges are given")
         return self
 
 

@@ -1,7 +1,7 @@
 """Geometry → particles: fluid regions filled on a lattice, solids turned into boundary layers.
 
-All particles sit on one lattice anchored at the domain's lower-left corner,
-(x, z) = (x_min + (i + ½)dx, z_min + (j + ½)dz), so that a wall on a lattice line has its
+All particles sit on one lattice anchored at ``resolution.anchor`` (default: the domain's
+lower-left corner), (x, z) = (x_a + (i + ½)dx, z_a + (j + ½)dz), so that a wall on a lattice line has its
 first boundary layer half a spacing behind it and the fluid half a spacing in front: the
 lattice runs on unbroken through the wall, and the wall is where the geometry says it is.
 """
@@ -16,6 +16,7 @@ from .case import Case, CaseError, FluidBox, FluidPolygon, SolidBox, SolidPolygo
 
 FLUID = 0
 BOUNDARY = 1
+MOVING = 2  # boundary particles whose motion is prescribed (wavemaker boards)
 
 
 def boundary_layers(case: Case, support: float) -> int:
@@ -83,7 +84,7 @@ class Lattice:
     """The global particle lattice of a case."""
 
     def __init__(self, case: Case):
-        self.x0, self.z0 = case.domain.x[0], case.domain.z[0]
+        self.x0, self.z0 = case.resolution.anchor or (case.domain.x[0], case.domain.z[0])
         self.dx, self.dz = case.resolution.dx, case.resolution.spacing_z
 
     def points(self, xr, zr):
@@ -156,7 +157,8 @@ def _solid_points(lat: Lattice, s, layers: int):
 def build_particles(case: Case, support: float, b: float):
     """Particle positions, velocities, densities and kinds for a case.
 
-    Returns a dict of arrays: x, z, vx, vz, rho [SI], kind (0 fluid, 1 boundary) and the
+    Returns a dict of arrays: x, z, vx, vz, rho [SI], kind (0 fluid, 1 fixed boundary,
+    2 moving boundary), body (the wavemaker a moving particle belongs to, else −1) and the
     number of boundary layers used. Mass is ρ0·dx·dz for every particle. Densities follow
     the hydrostatic pressure below each region's free surface (Tait inverted), so still
     water starts at rest; boundary particles take the hydrostatic density of the water
@@ -207,6 +209,22 @@ def build_particles(case: Case, support: float, b: float):
     clash = np.intersect1d(bij[:, 0] * 2_000_003 + bij[:, 1], fij[:, 0] * 2_000_003 + fij[:, 1])
     if clash.size:
         raise CaseError(file, "fluid_regions", "fluid overlaps a solid's boundary layers")
+    # wavemaker boards: boundary layers behind each face, moved by their law during the run
+    bodies = np.full(bij.shape[0], -1, np.int16)
+    for k, wm in enumerate(case.wavemakers):
+        key = f"wavemakers[{k}]"
+        I, J, X, Z = lat.points((wm.x - layers * lat.dx, wm.x), wm.z)
+        keep = (X < wm.x - 1e-9) & (X > wm.x - layers * lat.dx)
+        mij = np.stack([I[keep], J[keep]], 1)
+        if mij.size == 0:
+            raise CaseError(file, key, "board holds no particle at this resolution")
+        codes = lambda a: a[:, 0] * 2_000_003 + a[:, 1]  # noqa: E731
+        if np.intersect1d(codes(mij), codes(bij)).size:
+            raise CaseError(file, key, "board overlaps a solid (leave the wall the board replaces out of the tank)")
+        if np.intersect1d(codes(mij), codes(fij)).size:
+            raise CaseError(file, key, "board overlaps the fluid")
+        bij = np.concatenate([bij, mij])
+        bodies = np.concatenate([bodies, np.full(mij.shape[0], k, np.int16)])
     bx = lat.x0 + (bij[:, 0] + 0.5) * lat.dx
     bz = lat.z0 + (bij[:, 1] + 0.5) * lat.dz
 
@@ -225,7 +243,9 @@ def build_particles(case: Case, support: float, b: float):
         "vx": np.concatenate([np.concatenate(fl_vx), np.zeros(n_b)]),
         "vz": np.concatenate([np.concatenate(fl_vz), np.zeros(n_b)]),
         "rho": np.concatenate([rho_f, rho_b]),
-        "kind": np.concatenate([np.full(n_f, FLUID, np.int8), np.full(n_b, BOUNDARY, np.int8)]),
+        "kind": np.concatenate([np.full(n_f, FLUID, np.int8),
+                                np.where(bodies >= 0, MOVING, BOUNDARY).astype(np.int8)]),
+        "body": np.concatenate([np.full(n_f, -1, np.int16), bodies]),
         "layers": layers,
     }
 

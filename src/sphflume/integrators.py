@@ -1,8 +1,10 @@
 """Time integrators (thesis §3.3.1). Each step is an explicit, short list of operations on a
 simulation that offers ``evaluate()`` (sort, then rates) and ``time_step()`` (CFL, eq 3-23).
 
-Boundary particles (DBC) keep their position and velocity and integrate density only; their
-density is not allowed below ρ0, as in DualSPHysics, so a wall never pulls fluid onto it.
+Boundary particles (DBC) integrate density only; their density is not allowed below ρ0, as in
+DualSPHysics, so a wall never pulls fluid onto it. Fixed ones keep their place; moving ones
+(wavemaker boards) are put where their law says after every position update
+(``sim.move_boards(t)``).
 """
 from __future__ import annotations
 
@@ -13,7 +15,7 @@ OPTS = dict(error_model="numpy", nogil=True, cache=True)
 
 # Row numbers in ParticleSet.f. The loops index f[row, i] directly: unpacking row views of
 # f inside a parallel loop (x, vx = f[0], f[2]) gave wrong results under Numba 0.68's parfors.
-X, Z, VX, VZ, RHO, E0, E1, E2, E3, E4 = range(10)
+X, Z, VX, VZ, RHO, XREF, ZREF, E0, E1, E2, E3, E4 = range(12)
 
 
 @nb.njit(parallel=True, **OPTS)
@@ -80,6 +82,17 @@ def _symplectic_correct(f, kind, ax, az, drho, dt, rho0):
             f[VZ, i] = vzn
 
 
+@nb.njit(parallel=True, **OPTS)
+def move_boards(f, kind, body, disp, vel):
+    """Place moving boundary particles at x_ref + disp[body], with velocity vel[body] [m/s]."""
+    for i in nb.prange(kind.size):
+        if kind[i] == 2:
+            b = body[i]
+            f[X, i] = f[XREF, i] + disp[b]
+            f[VX, i] = vel[b]
+            f[VZ, i] = 0.0
+
+
 class Verlet:
     """Verlet scheme (Verlet 1967; eqs 3-15 … 3-22): one force evaluation per step, with
     an Euler step every ``euler_every`` steps to keep the two leapfrog chains together."""
@@ -102,6 +115,7 @@ class Verlet:
         euler = (self.count % self.euler_every == 0) or self.count == 1
         p, r = sim.particles, sim.rates
         _verlet_update(p.f, p.kind, r.ax, r.az, r.drho, dt, euler, sim.params.rho0)
+        sim.move_boards(sim.t + dt)
         return dt
 
 
@@ -119,8 +133,10 @@ class Symplectic:
         sim.evaluate()
         dt = sim.time_step()
         _symplectic_predict(p.f, p.kind, r.ax, r.az, r.drho, dt, sim.params.rho0)
+        sim.move_boards(sim.t + 0.5 * dt)
         sim.evaluate()
         _symplectic_correct(p.f, p.kind, r.ax, r.az, r.drho, dt, sim.params.rho0)
+        sim.move_boards(sim.t + dt)
         return dt
 
 

@@ -73,6 +73,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
     vmod = viscosity.get(viscosity_name)
     dmod = diffusion.get(diffusion_name)
     kf = _jit(kmod.f)
+    kw = _jit(kmod.w)
     visc_pair = _jit(vmod.pair)
     diff_pair = _jit(dmod.pair)
     cont_pair = _jit(equations.continuity_pair)
@@ -207,11 +208,38 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                         uzz -= dvz * fw * dz
                 txx[i], txz[i], tzz[i] = stress(prm, rho[i], uxx, uxz, uzx, uzz)
 
+    @nb.njit(parallel=True, **OPTS)
+    def interpolate(prm, px, pz, x, z, kind, vol, field, cell_start, gx0, gz0, inv_cell, ncx, ncz,
+                    sum_w, sum_wf):
+        """Kernel sums over fluid particles at points (px, pz) [m]: Σ Vⱼ W (the fluid fraction,
+        1 inside the water) and Σ Vⱼ W fⱼ; their ratio is the Shepard interpolate of f."""
+        for k in nb.prange(px.size):
+            ix = min(max(int(math.floor((px[k] - gx0) * inv_cell)), R), ncx - 1 - R)
+            iz = min(max(int(math.floor((pz[k] - gz0) * inv_cell)), R), ncz - 1 - R)
+            sw = 0.0
+            swf = 0.0
+            for rz in range(-R, R + 1):
+                row = (iz + rz) * ncx + ix
+                for j in range(cell_start[row - R], cell_start[row + R + 1]):
+                    if kind[j] != 0:
+                        continue
+                    dx = px[k] - x[j]
+                    dz = pz[k] - z[j]
+                    r2 = dx * dx + dz * dz
+                    if r2 >= prm.r2max:
+                        continue
+                    wv = kw(math.sqrt(r2), prm.h) * vol[j]
+                    sw += wv
+                    swf += wv * field[j]
+            sum_w[k] = sw
+            sum_wf[k] = swf
+
     class Loops:
         pass
 
     loops = Loops()
     loops.interact = interact
+    loops.interpolate = interpolate
     loops.sps_pass = sps_pass
     loops.uses_sps = use_sps
     loops.support = kmod.SUPPORT

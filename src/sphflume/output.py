@@ -61,6 +61,27 @@ class VtkWriter:
         tmp.replace(self.folder / "particles.pvd")
 
 
+class BoardLog:
+    """The wavemaker boards' trajectories, ``wavemakers.csv``: t [s], then X [m] and U [m/s]
+    of each board (as the thesis' figs 6-1 and 6-13)."""
+
+    def __init__(self, laws, folder: Path):
+        self.laws = laws
+        self._fh = open(Path(folder) / "wavemakers.csv", "w")
+        cols = [f"{c}{k}" for k in range(len(laws)) for c in ("X", "U")]
+        self._fh.write(",".join(["t"] + cols) + "\n")
+
+    def __call__(self, sim) -> None:
+        vals = [f"{sim.t:.6f}"]
+        for law in self.laws:
+            vals += [f"{float(law.displacement(sim.t)):.7f}", f"{float(law.velocity(sim.t)):.7f}"]
+        self._fh.write(",".join(vals) + "\n")
+        self._fh.flush()
+
+    def close(self) -> None:
+        self._fh.close()
+
+
 def read_vtu(path: str | Path) -> dict[str, np.ndarray]:
     """Read a VTU written by :class:`VtkWriter` into arrays (``points`` is N × 3)."""
     raw = Path(path).read_bytes()

@@ -15,10 +15,11 @@ from typing import Callable
 import numba
 import numpy as np
 
-from . import __version__, eos, geometry, integrators, loops, timestep
+from . import __version__, eos, geometry, integrators, loops, timestep, wavemakers
 from .case import Case, CaseError
 from .neighbours import CellList, Grid, gather
-from .output import VtkWriter, read_pvd, read_vtu, write_json
+from .gauges import WaveGauges
+from .output import BoardLog, VtkWriter, read_pvd, read_vtu, write_json
 from .particles import ParticleSet
 from .watch import Unstable, Watch
 
@@ -83,7 +84,10 @@ class Simulation:
         dtype = np.float32 if sch.precision == "float32" else np.float64
         self.integrator = integrators.get(sch)
         self.particles = ParticleSet(built["x"], built["z"], built["vx"], built["vz"], built["rho"],
-                                     built["kind"], dtype, self.integrator.extra_fields)
+                                     built["kind"], built["body"], dtype, self.integrator.extra_fields)
+        self.boards = [wavemakers.from_case(wm, fl.gravity) for wm in case.wavemakers]
+        self._board_disp = np.zeros(max(1, len(self.boards)))
+        self._board_vel = np.zeros(max(1, len(self.boards)))
         self.integrator.init_state(self.particles)
         h = res.h
         self.params = loops.Params(
@@ -118,14 +122,23 @@ class Simulation:
 
     # ------------------------------------------------------------------ physics of one evaluation
 
+    def refresh(self) -> None:
+        """Sort the particles by cell and compute their pressure, sound speed and volume."""
+        p, c = self.particles, self.cells
+        perm = c.sort(p.x, p.z)
+        p.reorder(perm)
+        gather(c.keys, perm, self._keys_sorted)  # cell keys in the new order
+        loops.state_pass(self.params, p.rho, self._pr2, self._cs, self._vol)
+
+    def volumes(self) -> np.ndarray:
+        """Particle volumes m/ρ [m² per m width] as of the last refresh."""
+        return self._vol
+
     def evaluate(self) -> Rates:
         """Sort the particles by cell, then compute every particle's rates."""
         p, c, prm, r = self.particles, self.cells, self.params, self.rates
-        perm = c.sort(p.x, p.z)
-        p.reorder(perm)
+        self.refresh()
         keys = self._keys_sorted
-        gather(c.keys, perm, keys)  # cell keys in the new order
-        loops.state_pass(prm, p.rho, self._pr2, self._cs, self._vol)
         txx, txz, tzz = self._tau
         if self.loops.uses_sps:
             self.loops.sps_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys,
@@ -135,6 +148,16 @@ class Simulation:
                                                c.grid.ncx, r.ax, r.az, r.drho)
         self.evaluations += 1
         return r
+
+    def move_boards(self, t: float) -> None:
+        """Put every wavemaker board where its law has it at time t [s]."""
+        if not self.boards:
+            return
+        for k, law in enumerate(self.boards):
+            self._board_disp[k] = law.displacement(t)
+            self._board_vel[k] = law.velocity(t)
+        p = self.particles
+        integrators.move_boards(p.f, p.kind, p.body, self._board_disp, self._board_vel)
 
     def time_step(self) -> float:
         """Δt from the last evaluation (eq 3-23) [s]."""
@@ -170,6 +193,12 @@ class Simulation:
         writer = VtkWriter(self.out_dir) if self.write_vtk else None
         if writer:
             self.add_callback(lambda s: writer.write(s.t, s.particles, s.params), self.case.time.output_interval)
+        gauges = WaveGauges(self, self.case.gauges, self.out_dir) if self.case.gauges else None
+        if gauges:
+            self.add_callback(gauges, self.case.gauge_interval)
+        boards = BoardLog(self.boards, self.out_dir) if self.boards else None
+        if boards:
+            self.add_callback(boards, min(0.01, self.case.time.output_interval))
         t_compile = time.perf_counter()
         self.evaluate()  # compiles the loops, outside the timed stepping
         compile_s = time.perf_counter() - t_compile
@@ -202,6 +231,9 @@ class Simulation:
             if bar is not None:
                 bar.update(min(self.t, self.end_time), rate="")
         wall = time.perf_counter() - wall0
+        for log in (gauges, boards):
+            if log:
+                log.close()
         if status == "completed" and writer and writer.frames[-1][0] < self.t - 1e-12 and \
                 self.t - writer.frames[-1][0] > 0.5 * self.case.time.output_interval:
             writer.write(self.t, self.particles, self.params)
@@ -224,6 +256,8 @@ class Simulation:
             "particles": {"fluid": p.n_fluid, "boundary": p.n_boundary, "total": p.n,
                           "boundary_layers": self.layers},
             "parameters": self.params._asdict(),
+            "wavemakers": [b.describe() for b in self.boards],
+            "gauges": [g.model_dump() for g in self.case.gauges],
             "t_end": self.t,
             "steps": self.steps,
             "force_evaluations": self.evaluations - 1,

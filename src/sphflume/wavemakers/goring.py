@@ -88,6 +88,13 @@ class GoringPiston:
     def duration(self) -> float:
         return duration(self.H, self.h, self.g)
 
+    def describe(self) -> dict:
+        """Stroke (eq 5-10 and as travelled), duration (eq 5-11), celerity (eq 5-7)."""
+        return {"type": "goring_piston", "H": self.H, "h": self.h, "start": self.t_start,
+                "stroke_eq_5_10": self.stroke,
+                "stroke_travelled": float(self.displacement(self.t_start + self.duration)),
+                "duration": self.duration, "celerity": celerity(self.H, self.h, self.g)}
+
     def _local(self, t):
         tf = self.duration
         return np.clip(np.asarray(t, float) - self.t_start - 0.5 * tf, -0.5 * tf, 0.5 * tf)

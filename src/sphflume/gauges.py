@@ -1,0 +1,70 @@
+"""Wave gauges: free-surface elevation at a given x, sampled during the run.
+
+Method: along the vertical through the gauge, the kernel-interpolated fluid fraction
+φ(z) = Σⱼ Vⱼ W(|r − rⱼ|, h) over fluid particles is 1 inside the water and falls to 0 across
+the free surface over about one smoothing length; the surface is the highest z where φ ≥ ½,
+found on a grid of spacing dz/4 and refined by linear interpolation between its two points.
+"""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+
+class WaveGauges:
+    """Gauges of a case, writing ``gauges.csv``: t [s], then the surface z [m] at each gauge."""
+
+    def __init__(self, sim, gauges, folder: Path):
+        self.names = [g.name for g in gauges]
+        self.x = np.array([g.x for g in gauges], float)
+        dz = sim.case.resolution.spacing_z
+        z0, z1 = sim.case.domain.z
+        self.zs = np.arange(z0, z1 + 0.25 * dz, 0.25 * dz)
+        nz = self.zs.size
+        self.px = np.repeat(self.x, nz)
+        self.pz = np.tile(self.zs, self.x.size)
+        self._w = np.zeros(self.px.size)
+        self._wf = np.zeros(self.px.size)
+        self.path = Path(folder) / "gauges.csv"
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._fh = open(self.path, "w", newline="")
+        self._csv = csv.writer(self._fh)
+        self._csv.writerow(["t"] + self.names)
+
+    def surface(self, sim) -> np.ndarray:
+        """Surface elevation [m] at every gauge now (NaN where the gauge is dry)."""
+        sim.refresh()  # cell order and volumes of the particles as they are now
+        p, c, g = sim.particles, sim.cells, sim.cells.grid
+        sim.loops.interpolate(sim.params, self.px, self.pz, p.x, p.z, p.kind, sim.volumes(),
+                              p.rho, c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz,
+                              self._w, self._wf)
+        phi = self._w.reshape(self.x.size, self.zs.size)
+        out = np.full(self.x.size, np.nan)
+        for k in range(self.x.size):
+            wet = np.nonzero(phi[k] >= 0.5)[0]
+            if wet.size == 0:
+                continue
+            i = wet[-1]
+            if i + 1 < self.zs.size:  # φ crosses ½ between zs[i] and zs[i+1]
+                a, b = phi[k, i], phi[k, i + 1]
+                out[k] = self.zs[i] + (a - 0.5) / (a - b) * (self.zs[i + 1] - self.zs[i])
+            else:
+                out[k] = self.zs[i]
+        return out
+
+    def __call__(self, sim) -> None:
+        """Sample every gauge and append the row (flushed: a run that stops keeps it)."""
+        self._csv.writerow([f"{sim.t:.6f}"] + [f"{v:.6f}" for v in self.surface(sim)])
+        self._fh.flush()
+
+    def close(self) -> None:
+        self._fh.close()
+
+
+def read_gauges(path) -> tuple[list[str], np.ndarray]:
+    """(gauge names, array of rows t, z_1, z_2, …) from a gauges.csv."""
+    with open(path) as fh:
+        names = fh.readline().strip().split(",")[1:]
+    return names, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
