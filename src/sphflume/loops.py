@@ -48,6 +48,14 @@ _eos_pressure = _jit(eos.pressure)
 _eos_sound = _jit(eos.sound_speed_at_pressure)
 
 
+@nb.njit(**OPTS)
+def row_run(cell_start, cx, cz, ncx, rz):
+    """Candidate neighbours in grid row cz + rz of a particle in cell (cx, cz): the particles of
+    cells cx − R … cx + R of that row, one contiguous run [start, end)."""
+    row = (cz + rz) * ncx + cx
+    return cell_start[row - R], cell_start[row + R + 1]
+
+
 @nb.njit(parallel=True, **OPTS)
 def state_pass(prm, rho, pr2, cs, vol):
     """p/ρ² [Pa·m⁶/kg²] (eq 3-31), sound speed [m/s] and volume m/ρ [m²] of every particle."""
@@ -105,8 +113,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         cz = key // ncx
         cx = key - cz * ncx
         for rz in range(-R, R + 1):
-            row = (cz + rz) * ncx + cx
-            for j in range(cell_start[row - R], cell_start[row + R + 1]):
+            j0, j1 = row_run(cell_start, cx, cz, ncx, rz)
+            for j in range(j0, j1):
                 dx = xi - x[j]
                 dz = zi - z[j]
                 r2 = dx * dx + dz * dz
@@ -140,8 +148,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         cz = key // ncx
         cx = key - cz * ncx
         for rz in range(-R, R + 1):
-            row = (cz + rz) * ncx + cx
-            for j in range(cell_start[row - R], cell_start[row + R + 1]):
+            j0, j1 = row_run(cell_start, cx, cz, ncx, rz)
+            for j in range(j0, j1):
                 if kind[j] != 0:
                     continue
                 dx = xi - x[j]
@@ -191,8 +199,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 cx = key - cz * ncx
                 uxx = uxz = uzx = uzz = 0.0
                 for rz in range(-R, R + 1):
-                    row = (cz + rz) * ncx + cx
-                    for j in range(cell_start[row - R], cell_start[row + R + 1]):
+                    j0, j1 = row_run(cell_start, cx, cz, ncx, rz)
+                    for j in range(j0, j1):
                         dx = xi - x[j]
                         dz = zi - z[j]
                         r2 = dx * dx + dz * dz
@@ -219,8 +227,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
             sw = 0.0
             swf = 0.0
             for rz in range(-R, R + 1):
-                row = (iz + rz) * ncx + ix
-                for j in range(cell_start[row - R], cell_start[row + R + 1]):
+                j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
+                for j in range(j0, j1):
                     if kind[j] != 0:
                         continue
                     dx = px[k] - x[j]
