@@ -8,8 +8,13 @@ from conftest import fluid_pressure, make_case
 RHO, G = 1000.0, 9.81
 
 
+PROBES = [dict(name=f"p{k}", x=x, z=z) for k, (x, z) in enumerate(
+    [(0.5, 0.1), (0.5, 0.2), (0.5, 0.3), (0.5, 0.4), (0.03, 0.1), (0.03, 0.25), (0.97, 0.4)])]
+
+
 def _settle(tmp_out, depth, dx, t_end, t_avg, h_rule=None, **scheme):
     case = make_case(domain=dict(x=[0.0, 1.0], z=[0.0, depth + 0.3]),
+                     pressure_probes=PROBES, gauge_interval=0.02,
                      resolution=dict(dx=dx, **(h_rule or dict(coef_dx=1.4142136))),
                      eos=dict(coef_sound=20.0),
                      scheme=scheme,
@@ -54,6 +59,16 @@ def test_hydrostatic_tank_issue_case(tmp_out, integrator):
     assert s[:, 3].max() < dx / 2
     # at rest: |v| below 1 % of the celerity √(g d) = 2.2 m/s (acoustic ringing is ~mm/s)
     assert s[:, 2].max() ** 0.5 < 0.01 * np.sqrt(G * depth)
+    # pressure probes (Shepard-interpolated, two of them 3 cm = 2.1h from a side wall): the
+    # time-mean over the settled second within 2 % of ρ g (d − z) at each, for the same
+    # reason as the bottom pressure (the field is uniform in x, so a wall truncating the
+    # support in x adds no bias)
+    from sphflume.gauges import read_gauges
+    names, d = read_gauges(tmp_out / "pressure.csv")
+    settled = d[:, 0] >= 0.5
+    for k, pr in enumerate(PROBES):
+        exact = RHO * G * (depth - pr["z"])
+        assert abs(d[settled, k + 1].mean() / exact - 1) < 0.02, (pr, d[settled, k + 1].mean() / exact)
     # mass is exactly the mass that was put in: N_fluid · ρ0 dx dz, every particle still there
     assert sim.particles.n_fluid == 5000
     assert np.array_equal(np.sort(sim.particles.pid), np.arange(sim.particles.n))

@@ -22,9 +22,11 @@ G = 9.81
 
 def hydrostatic(dx, integrator="symplectic", t_end=1.5, t_avg=0.5):
     depth = 0.5
+    probes = [dict(name=f"x{x}_z{z}", x=x, z=z) for x, z in
+              [(0.5, 0.1), (0.5, 0.2), (0.5, 0.3), (0.5, 0.4), (0.03, 0.1), (0.03, 0.25), (0.97, 0.4)]]
     case = make_case(domain=dict(x=[0.0, 1.0], z=[0.0, 0.8]), resolution=dict(dx=dx, coef_dx=1.4142136),
                      eos=dict(coef_sound=20.0), scheme=dict(integrator=integrator),
-                     time=dict(end=t_end, output_interval=t_end))
+                     time=dict(end=t_end, output_interval=t_end), pressure_probes=probes, gauge_interval=0.02)
     sim = sphflume.Simulation(case, out_dir="/tmp/val_hs", write_vtk=False, progress=False)
     s = []
 
@@ -38,7 +40,13 @@ def hydrostatic(dx, integrator="symplectic", t_end=1.5, t_avg=0.5):
     t0 = time.time()
     sim.run()
     s = np.array(s)
+    from sphflume.gauges import read_gauges
+    _, d = read_gauges("/tmp/val_hs/pressure.csv")
+    late = d[:, 0] >= t_avg
+    probe_ratio = {pr["name"]: round(float(d[late, k + 1].mean() / (1000 * G * (depth - pr["z"]))), 4)
+                   for k, pr in enumerate(probes)}
     return dict(check="hydrostatic", dx=dx, integrator=integrator, particles=sim.particles.n,
+                probes_mean_over_rho_g_depth=probe_ratio,
                 p_bottom_over_rho_g_d=float(s[:, 0].mean() / (1000 * G * depth)),
                 p_bottom_range=[float(s[:, 0].min() / (1000 * G * depth)), float(s[:, 0].max() / (1000 * G * depth))],
                 gradient_over_rho_g=float(-s[:, 1].mean() / (1000 * G)), wall_s=round(time.time() - t0, 1))

@@ -243,6 +243,14 @@ class GoringPistonMaker(_Strict):
 Wavemaker = Annotated[Union[GoringPistonMaker], Field(discriminator="type")]
 
 
+class PressureProbe(_Strict):
+    """Pressure at a point [m], by kernel interpolation with Shepard normalisation over the
+    fluid particles: p = Σ Vⱼ pⱼ W / Σ Vⱼ W."""
+    name: str = Field(min_length=1)
+    x: float
+    z: float
+
+
 class WaveGauge(_Strict):
     """Free-surface elevation at x: the highest z where the kernel-interpolated fluid fraction
     Σ Vⱼ W(r − rⱼ) reaches 0.5."""
@@ -266,7 +274,8 @@ class Case(_Strict):
     solids: list[Solid] = Field(min_length=1)
     wavemakers: list[Wavemaker] = []
     gauges: list[WaveGauge] = []
-    gauge_interval: float | None = Field(None, gt=0, description="sampling interval of the gauges [s]")
+    gauge_interval: float | None = Field(None, gt=0, description="sampling interval of gauges and probes [s]")
+    pressure_probes: list[PressureProbe] = []
     source: str = "<memory>"
 
     @model_validator(mode="after")
@@ -283,8 +292,14 @@ class Case(_Strict):
         for k, g in enumerate(self.gauges):
             if not x0 <= g.x <= x1:
                 raise ValueError(f"gauges[{k}] ({g.name}): x = {g.x} is outside the domain x = [{x0}, {x1}]")
-        if self.gauges and self.gauge_interval is None:
-            raise ValueError("gauge_interval: required when gauges are given")
+        names = [g.name for g in self.pressure_probes]
+        if len(set(names)) != len(names):
+            raise ValueError("pressure_probes: two probes share a name")
+        for k, pr in enumerate(self.pressure_probes):
+            if not (x0 <= pr.x <= x1 and z0 <= pr.z <= z1):
+                raise ValueError(f"pressure_probes[{k}] ({pr.name}): ({pr.x}, {pr.z}) is outside the domain")
+        if (self.gauges or self.pressure_probes) and self.gauge_interval is None:
+            raise ValueError("gauge_interval: required when gauges or pressure probes are given")
         return self
 
 

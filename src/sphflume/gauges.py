@@ -1,5 +1,9 @@
-"""Wave gauges: free-surface elevation at a given x, sampled during the run.
+"""Wave gauges and pressure probes, sampled during the run and written as CSV time series.
 
+Pressure probes: p(r) = Σⱼ Vⱼ pⱼ W(|r − rⱼ|, h) / Σⱼ Vⱼ W (Shepard-normalised kernel
+interpolation over the fluid particles); a probe with no fluid within its support reads NaN.
+
+Wave gauges: free-surface elevation at a given x.
 Method: along the vertical through the gauge, the kernel-interpolated fluid fraction
 φ(z) = Σⱼ Vⱼ W(|r − rⱼ|, h) over fluid particles is 1 inside the water and falls to 0 across
 the free surface over about one smoothing length; the surface is the highest z where φ ≥ ½,
@@ -57,6 +61,42 @@ class WaveGauges:
     def __call__(self, sim) -> None:
         """Sample every gauge and append the row (flushed: a run that stops keeps it)."""
         self._csv.writerow([f"{sim.t:.6f}"] + [f"{v:.6f}" for v in self.surface(sim)])
+        self._fh.flush()
+
+    def close(self) -> None:
+        self._fh.close()
+
+
+class PressureProbes:
+    """Pressure probes of a case, writing ``pressure.csv``: t [s], then p [Pa] at each probe."""
+
+    def __init__(self, sim, probes, folder: Path):
+        self.names = [pr.name for pr in probes]
+        self.px = np.array([pr.x for pr in probes], float)
+        self.pz = np.array([pr.z for pr in probes], float)
+        self._w = np.zeros(self.px.size)
+        self._wp = np.zeros(self.px.size)
+        self._p = np.zeros(sim.particles.n)
+        self.path = Path(folder) / "pressure.csv"
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._fh = open(self.path, "w", newline="")
+        self._csv = csv.writer(self._fh)
+        self._csv.writerow(["t"] + self.names)
+
+    def pressure(self, sim) -> np.ndarray:
+        """Pressure [Pa] at every probe now."""
+        sim.refresh()
+        p, c, g = sim.particles, sim.cells, sim.cells.grid
+        sim.loops.pressure_field(sim.params, p.rho, self._p)
+        sim.loops.interpolate(sim.params, self.px, self.pz, p.x, p.z, p.kind, sim.volumes(),
+                              self._p, c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz,
+                              self._w, self._wp)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(self._w > 0, self._wp / self._w, np.nan)
+
+    def __call__(self, sim) -> None:
+        """Sample every probe and append the row (flushed)."""
+        self._csv.writerow([f"{sim.t:.6f}"] + [f"{v:.3f}" for v in self.pressure(sim)])
         self._fh.flush()
 
     def close(self) -> None:

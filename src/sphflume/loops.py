@@ -248,6 +248,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
     loops = Loops()
     loops.interact = interact
     loops.interpolate = interpolate
+    loops.pressure_field = pressure_field
     loops.sps_pass = sps_pass
     loops.uses_sps = use_sps
     loops.support = kmod.SUPPORT

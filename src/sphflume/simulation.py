@@ -18,7 +18,7 @@ import numpy as np
 from . import __version__, eos, geometry, integrators, loops, timestep, wavemakers
 from .case import Case, CaseError
 from .neighbours import CellList, Grid, gather
-from .gauges import WaveGauges
+from .gauges import PressureProbes, WaveGauges
 from .output import BoardLog, VtkWriter, read_pvd, read_vtu, write_json
 from .particles import ParticleSet
 from .watch import Unstable, Watch
@@ -196,6 +196,9 @@ class Simulation:
         gauges = WaveGauges(self, self.case.gauges, self.out_dir) if self.case.gauges else None
         if gauges:
             self.add_callback(gauges, self.case.gauge_interval)
+        probes = PressureProbes(self, self.case.pressure_probes, self.out_dir) if self.case.pressure_probes else None
+        if probes:
+            self.add_callback(probes, self.case.gauge_interval)
         boards = BoardLog(self.boards, self.out_dir) if self.boards else None
         if boards:
             self.add_callback(boards, min(0.01, self.case.time.output_interval))
@@ -231,7 +234,7 @@ class Simulation:
             if bar is not None:
                 bar.update(min(self.t, self.end_time), rate="")
         wall = time.perf_counter() - wall0
-        for log in (gauges, boards):
+        for log in (gauges, probes, boards):
             if log:
                 log.close()
         if status == "completed" and writer and writer.frames[-1][0] < self.t - 1e-12 and \
@@ -258,6 +261,7 @@ class Simulation:
             "parameters": self.params._asdict(),
             "wavemakers": [b.describe() for b in self.boards],
             "gauges": [g.model_dump() for g in self.case.gauges],
+            "pressure_probes": [g.model_dump() for g in self.case.pressure_probes],
             "t_end": self.t,
             "steps": self.steps,
             "force_evaluations": self.evaluations - 1,

@@ -1,0 +1,63 @@
+"""Solitary wave from the Goring piston in constant depth: crest height at gauges 10h … 30h
+from the board and celerity, against H and √(g(h + H)). Results: validation/RESULTS.md.
+
+    python validation/goring_flume.py --H-over-h 0.3 --dx 0.01 [--set viscosity=laminar ...]
+"""
+import argparse
+import json
+import time
+
+import numpy as np
+
+import sphflume
+from sphflume.case import case_from_dict
+from sphflume.gauges import read_gauges
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--H-over-h", type=float, default=0.3)
+    ap.add_argument("--dx", type=float, default=0.01)
+    ap.add_argument("--depth", type=float, default=0.2)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="scheme option")
+    ap.add_argument("--out", default="/tmp/sphflume_goring")
+    a = ap.parse_args()
+    h = a.depth
+    H = a.H_over_h * h
+    L = 37.5 * h
+    xs = [0.25 + (10 + 5 * k) * h for k in range(5)]  # 10h … 30h beyond the board's stroke
+    scheme = {"integrator": "verlet", "alpha": 0.01}
+    for item in a.set:
+        k, v = item.split("=", 1)
+        scheme[k] = json.loads(v) if v[:1] in "0123456789-" else v
+    if scheme.get("viscosity", "artificial") != "artificial":
+        scheme.pop("alpha", None)
+    C = np.sqrt(9.81 * (h + H))
+    raw = dict(name="goring_flume", domain=dict(x=[0, L], z=[0, 3 * h]),
+               resolution=dict(dx=a.dx, coef_dx=1.4142136), eos=dict(coef_sound=10.0, depth=h),
+               scheme=scheme, time=dict(end=1.2 + (xs[-1] + 1.5 * h) / C, output_interval=1.0),
+               fluid_regions=[dict(type="still_water", level=h)],
+               solids=[dict(type="tank", x=[0, L], z=[0, 3 * h], walls=["right", "bottom"])],
+               wavemakers=[dict(type="goring_piston", x=0.0, z=[0.0, 2.5 * h], wave_height=H, depth=h)],
+               gauges=[dict(name=f"g{k}", x=x) for k, x in enumerate(xs)], gauge_interval=0.005)
+    sim = sphflume.Simulation(case_from_dict(raw), out_dir=a.out, write_vtk=False, progress=False)
+    t0 = time.time()
+    sim.run()
+    _, d = read_gauges(f"{a.out}/gauges.csv")
+    t = d[:, 0]
+    crest = []
+    for k, x in enumerate(xs):
+        eta = d[:, k + 1] - h
+        i = int(np.nanargmax(eta))
+        a_, b_, c_ = eta[i - 1], eta[i], eta[i + 1]
+        crest.append((x, b_, t[i] + 0.5 * (a_ - c_) / (a_ - 2 * b_ + c_) * (t[1] - t[0])))
+    crest = np.array(crest)
+    cel = float(np.polyfit(crest[:, 2], crest[:, 0], 1)[0])
+    print(json.dumps(dict(H=H, h=h, dx=a.dx, scheme=scheme, particles=sim.particles.n, wall_s=round(time.time() - t0),
+                          gauges_x=xs, crest=crest[:, 1].tolist(), crest_error=(crest[:, 1] / H - 1).tolist(),
+                          decay_10h_to_30h=float(crest[-1, 1] / crest[0, 1] - 1),
+                          celerity=cel, celerity_error=cel / C - 1)))
+
+
+if __name__ == "__main__":
+    main()
