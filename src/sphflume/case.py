@@ -218,7 +218,86 @@ class SolidPolygon(_Strict):
     _check = field_validator("points")(lambda v: _polygon(v))
 
 
-Solid = Annotated[Union[Tank, SolidBox, SolidPolygon], Field(discriminator="type")]
+class Wall(_Strict):
+    """A vertical wall: faces at x[0] and x[1], from z[0] up to its crest z[1]."""
+    type: Literal["wall"]
+    x: Pair
+    z: Pair
+    _check = field_validator("x", "z")(lambda v: _ordered(v))
+
+
+class Seawall(_Strict):
+    """Trapezoidal seawall: front face rising from the toe at ``front_slope`` (horizontal per
+    vertical, 4 for 1:4) to the crest, a crest ``crest_width`` wide, a back face falling at
+    ``back_slope`` to ``back_z``; the body reaches down to ``base_z`` (into a beach under it)."""
+    type: Literal["seawall"]
+    toe: Pair
+    front_slope: float = Field(gt=0)
+    crest_z: float
+    crest_width: float = Field(ge=0)
+    back_slope: float = Field(gt=0)
+    back_z: float | None = None
+    base_z: float | None = None
+
+    @model_validator(mode="after")
+    def _levels(self):
+        back = self.toe[1] if self.back_z is None else self.back_z
+        if not self.crest_z > max(self.toe[1], back):
+            raise ValueError(f"crest_z = {self.crest_z} must be above the toe ({self.toe[1]}) and back ({back}) levels")
+        if self.base_z is not None and self.base_z > min(self.toe[1], back):
+            raise ValueError(f"base_z = {self.base_z} must not be above the toe or back level")
+        return self
+
+
+class Beach(_Strict):
+    """Piecewise-linear bed profile through ``points`` (x increasing), solid down to ``base_z``."""
+    type: Literal["beach"]
+    points: list[Pair] = Field(min_length=2)
+    base_z: float
+
+    @model_validator(mode="after")
+    def _profile(self):
+        xs = [p[0] for p in self.points]
+        if any(b <= a for a, b in zip(xs, xs[1:])):
+            raise ValueError("beach points must have strictly increasing x")
+        if self.base_z >= min(p[1] for p in self.points):
+            raise ValueError(f"base_z = {self.base_z} must be below every profile point")
+        return self
+
+
+class Mound(_Strict):
+    toe_x: float
+    base_z: float
+    height: float = Field(gt=0)
+    crest_width: float = Field(gt=0)
+    front_slope: float = Field(gt=0, description="horizontal per vertical")
+    back_slope: float = Field(gt=0, description="horizontal per vertical")
+
+
+class CaissonBox(_Strict):
+    x: float = Field(description="front face of the caisson [m]")
+    width: float = Field(gt=0)
+    height: float = Field(gt=0)
+
+
+class CaissonOnMound(_Strict):
+    """A rectangular caisson standing on the crest of a trapezoidal (impermeable) mound."""
+    type: Literal["caisson"]
+    mound: Mound
+    caisson: CaissonBox
+
+    @model_validator(mode="after")
+    def _on_crest(self):
+        m, c = self.mound, self.caisson
+        c0 = m.toe_x + m.front_slope * m.height
+        if not (c0 - 1e-9 <= c.x and c.x + c.width <= c0 + m.crest_width + 1e-9):
+            raise ValueError(f"caisson [{c.x}, {c.x + c.width}] does not stand on the mound crest "
+                             f"[{c0}, {c0 + m.crest_width}]")
+        return self
+
+
+Solid = Annotated[Union[Tank, SolidBox, SolidPolygon, Wall, Seawall, Beach, CaissonOnMound],
+                  Field(discriminator="type")]
 
 
 class GoringPistonMaker(_Strict):

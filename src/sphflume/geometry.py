@@ -12,7 +12,8 @@ import math
 import numpy as np
 
 from . import eos
-from .case import Case, CaseError, FluidBox, FluidPolygon, SolidBox, SolidPolygon, StillWater, Tank
+from .case import Case, CaseError, FluidBox, FluidPolygon, StillWater, Tank
+from .structures import polygons
 
 FLUID = 0
 BOUNDARY = 1
@@ -72,10 +73,15 @@ def inside_solid(solid, x, z, tol=1e-9) -> np.ndarray:
         if "top" in w:
             out |= z > z1 + tol
         return out
-    if isinstance(solid, SolidBox):
-        (x0, x1), (z0, z1) = solid.x, solid.z
-        return (x > x0 - tol) & (x < x1 + tol) & (z > z0 - tol) & (z < z1 + tol)
-    return points_in_polygon(x, z, solid.points)
+    inside = np.zeros(x.shape, bool)
+    for poly in polygons(solid):
+        inside |= points_in_polygon(x, z, poly)
+    return inside
+
+
+def dist_to_solid(solid, x, z) -> np.ndarray:
+    """Distance [m] from points to the nearest edge of a (non-tank) solid's polygons."""
+    return np.min([dist_to_polygon_edges(x, z, p) for p in polygons(solid)], axis=0)
 
 
 # ---------------------------------------------------------------------------- lattice
@@ -122,16 +128,9 @@ def _region_points(lat: Lattice, region, case: Case):
             # keep water half a spacing clear of the solid surface, as the lattice does at walls
             keep &= ~inside_solid(s, X, Z)
             if not isinstance(s, Tank):
-                keep &= ~(dist_to_polygon_edges(X, Z, _solid_polygon(s)) < 0.5 * min(lat.dx, lat.dz) - 1e-9)
+                keep &= ~(dist_to_solid(s, X, Z) < 0.5 * min(lat.dx, lat.dz) - 1e-9)
         top = region.level
     return I[keep], J[keep], X[keep], Z[keep], top
-
-
-def _solid_polygon(s):
-    if isinstance(s, SolidBox):
-        (x0, x1), (z0, z1) = s.x, s.z
-        return [(x0, z0), (x1, z0), (x1, z1), (x0, z1)]
-    return s.points
 
 
 def _solid_points(lat: Lattice, s, layers: int):
@@ -146,10 +145,13 @@ def _solid_points(lat: Lattice, s, layers: int):
         keep &= (X > x0 - tx) & (X < x1 + tx) & (Z > z0 - tz)
         keep &= (Z < z1 + tz) if "top" in w else (Z < z1)
         return I[keep], J[keep], X[keep], Z[keep]
-    poly = np.asarray(_solid_polygon(s), float)
-    I, J, X, Z = lat.points((poly[:, 0].min(), poly[:, 0].max()), (poly[:, 1].min(), poly[:, 1].max()))
-    keep = inside_solid(s, X, Z) & (dist_to_polygon_edges(X, Z, poly) < layers * max(lat.dx, lat.dz))
-    return I[keep], J[keep], X[keep], Z[keep]
+    out = []
+    for poly in polygons(s):
+        p = np.asarray(poly, float)
+        I, J, X, Z = lat.points((p[:, 0].min(), p[:, 0].max()), (p[:, 1].min(), p[:, 1].max()))
+        keep = points_in_polygon(X, Z, p) & (dist_to_polygon_edges(X, Z, p) < layers * max(lat.dx, lat.dz))
+        out.append((I[keep], J[keep], X[keep], Z[keep]))
+    return tuple(np.concatenate(c) for c in zip(*out))
 
 
 # ---------------------------------------------------------------------------- particles
