@@ -319,7 +319,40 @@ class GoringPistonMaker(_Strict):
         return self
 
 
-Wavemaker = Annotated[Union[GoringPistonMaker], Field(discriminator="type")]
+class RegularPistonMaker(_Strict):
+    """Piston making regular waves (linear theory, Biesel transfer function), with a ramp."""
+    type: Literal["regular_piston"]
+    x: float
+    z: Pair
+    wave_height: float = Field(gt=0)
+    period: float = Field(gt=0)
+    depth: float = Field(gt=0)
+    ramp: float | None = Field(None, gt=0, description="start-up ramp [s]; default two periods")
+    start: float = Field(0.0, ge=0)
+    _check = field_validator("z")(lambda v: _ordered(v))
+
+
+class FilePistonMaker(_Strict):
+    """Piston following a motion file: t, X[, U] (SPHysics' format or CSV), path relative to
+    the case file."""
+    type: Literal["file_piston"]
+    x: float
+    z: Pair
+    file: str = Field(min_length=1)
+    _check = field_validator("z")(lambda v: _ordered(v))
+
+
+Wavemaker = Annotated[Union[GoringPistonMaker, RegularPistonMaker, FilePistonMaker], Field(discriminator="type")]
+
+
+class Gate(_Strict):
+    """Dam-break gate occupying the box x × z: removed at once at ``open_at`` or, with
+    ``lift_speed``, lifted vertically at that speed [m/s]."""
+    x: Pair
+    z: Pair
+    open_at: float = Field(0.0, ge=0)
+    lift_speed: float | None = Field(None, gt=0)
+    _check = field_validator("x", "z")(lambda v: _ordered(v))
 
 
 class PressureProbe(_Strict):
@@ -352,6 +385,7 @@ class Case(_Strict):
     fluid_regions: list[FluidRegion] = Field(min_length=1)
     solids: list[Solid] = Field(min_length=1)
     wavemakers: list[Wavemaker] = []
+    gates: list[Gate] = []
     gauges: list[WaveGauge] = []
     gauge_interval: float | None = Field(None, gt=0, description="sampling interval of gauges and probes [s]")
     pressure_probes: list[PressureProbe] = []

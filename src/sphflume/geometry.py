@@ -124,6 +124,9 @@ def _region_points(lat: Lattice, region, case: Case):
         xr = region.x or case.domain.x
         I, J, X, Z = lat.points(xr, (case.domain.z[0], region.level))
         keep = (Z < region.level - eps)
+        for gate in case.gates:  # a closed gate holds water on one side only
+            keep &= ~((X > gate.x[0] - 0.5 * lat.dx) & (X < gate.x[1] + 0.5 * lat.dx)
+                      & (Z > gate.z[0] - 0.5 * lat.dz) & (Z < gate.z[1] + 0.5 * lat.dz))
         for s in case.solids:
             # keep water half a spacing clear of the solid surface, as the lattice does at walls
             keep &= ~inside_solid(s, X, Z)
@@ -227,6 +230,19 @@ def build_particles(case: Case, support: float, b: float):
             raise CaseError(file, key, "board overlaps the fluid")
         bij = np.concatenate([bij, mij])
         bodies = np.concatenate([bodies, np.full(mij.shape[0], k, np.int16)])
+    # dam-break gates: solid boxes that open during the run (bodies after the wavemakers)
+    for g_k, gate in enumerate(case.gates):
+        key = f"gates[{g_k}]"
+        I, J, X, Z = lat.points(gate.x, gate.z)
+        gij = np.stack([I, J], 1)
+        if gij.size == 0:
+            raise CaseError(file, key, "gate holds no particle at this resolution")
+        if np.intersect1d(gij[:, 0] * 2_000_003 + gij[:, 1], fij[:, 0] * 2_000_003 + fij[:, 1]).size:
+            raise CaseError(file, key, "gate overlaps the fluid")
+        keep_b = ~np.isin(bij[:, 0] * 2_000_003 + bij[:, 1], gij[:, 0] * 2_000_003 + gij[:, 1])
+        bij, bodies = bij[keep_b], bodies[keep_b]
+        bij = np.concatenate([bij, gij])
+        bodies = np.concatenate([bodies, np.full(gij.shape[0], len(case.wavemakers) + g_k, np.int16)])
     bx = lat.x0 + (bij[:, 0] + 0.5) * lat.dx
     bz = lat.z0 + (bij[:, 1] + 0.5) * lat.dz
 

@@ -83,14 +83,16 @@ def _symplectic_correct(f, kind, ax, az, drho, dt, rho0):
 
 
 @nb.njit(parallel=True, **OPTS)
-def move_boards(f, kind, body, disp, vel):
-    """Place moving boundary particles at x_ref + disp[body], with velocity vel[body] [m/s]."""
+def move_boards(f, kind, body, disp_x, disp_z, vel_x, vel_z):
+    """Place moving boundary particles at their reference position + disp[body] [m], with
+    velocity vel[body] [m/s] (rigid translation)."""
     for i in nb.prange(kind.size):
         if kind[i] == 2:
             b = body[i]
-            f[X, i] = f[XREF, i] + disp[b]
-            f[VX, i] = vel[b]
-            f[VZ, i] = 0.0
+            f[X, i] = f[XREF, i] + disp_x[b]
+            f[Z, i] = f[ZREF, i] + disp_z[b]
+            f[VX, i] = vel_x[b]
+            f[VZ, i] = vel_z[b]
 
 
 class Verlet:

@@ -85,9 +85,14 @@ class Simulation:
         self.integrator = integrators.get(sch)
         self.particles = ParticleSet(built["x"], built["z"], built["vx"], built["vz"], built["rho"],
                                      built["kind"], built["body"], dtype, self.integrator.extra_fields)
-        self.boards = [wavemakers.from_case(wm, fl.gravity) for wm in case.wavemakers]
-        self._board_disp = np.zeros(max(1, len(self.boards)))
-        self._board_vel = np.zeros(max(1, len(self.boards)))
+        try:
+            laws = [wavemakers.from_case(b, fl.gravity, case.source) for b in [*case.wavemakers, *case.gates]]
+        except wavemakers.MotionFileError as err:
+            raise CaseError(case.source, "wavemakers", str(err)) from None
+        self.boards = [law for law, _ in laws]
+        self._board_axis = np.array([axis == "z" for _, axis in laws], bool)
+        nb_ = max(1, len(self.boards))
+        self._board_motion = np.zeros((4, nb_))  # disp_x, disp_z, vel_x, vel_z
         self.integrator.init_state(self.particles)
         h = res.h
         self.params = loops.Params(
@@ -153,11 +158,14 @@ class Simulation:
         """Put every wavemaker board where its law has it at time t [s]."""
         if not self.boards:
             return
+        m = self._board_motion
         for k, law in enumerate(self.boards):
-            self._board_disp[k] = law.displacement(t)
-            self._board_vel[k] = law.velocity(t)
+            axis = 1 if self._board_axis[k] else 0  # row offset: x or z
+            m[:, k] = 0.0
+            m[axis, k] = law.displacement(t)
+            m[2 + axis, k] = law.velocity(t)
         p = self.particles
-        integrators.move_boards(p.f, p.kind, p.body, self._board_disp, self._board_vel)
+        integrators.move_boards(p.f, p.kind, p.body, m[0], m[1], m[2], m[3])
 
     def time_step(self) -> float:
         """Δt from the last evaluation (eq 3-23) [s]."""

@@ -1,16 +1,28 @@
 """Wavemaker board motions, one law per module (thesis §5.3; Goring 1978).
 
-A law offers ``displacement(t)`` [m] from the board's rest position and ``velocity(t)`` [m/s],
-plus a ``describe()`` dict (stroke, duration, …) for the run record.
+A law offers ``displacement(t)`` [m] from the board's rest position and ``velocity(t)`` [m/s]
+along its axis (pistons along x, gates along z), plus a ``describe()`` dict for the run record.
 """
+from pathlib import Path
+
+from .from_file import FileMotion, MotionFileError
+from .gate import Gate
 from .goring import GoringPiston
+from .regular import RegularPiston
 
 
-def from_case(spec, g: float):
-    """The motion law a case's ``[[wavemakers]]`` entry describes."""
-    if spec.type == "goring_piston":
-        return GoringPiston(H=spec.wave_height, h=spec.depth, g=g, t_start=spec.start)
-    raise ValueError(f"unknown wavemaker type {spec.type!r}")  # the schema admits no other
+def from_case(spec, g: float, case_source: str = ""):
+    """(motion law, axis) that a case's ``[[wavemakers]]`` or ``[[gates]]`` entry describes."""
+    kind = getattr(spec, "type", "gate")
+    if kind == "goring_piston":
+        return GoringPiston(H=spec.wave_height, h=spec.depth, g=g, t_start=spec.start), "x"
+    if kind == "regular_piston":
+        return RegularPiston(H=spec.wave_height, T=spec.period, h=spec.depth, g=g, t_start=spec.start,
+                             ramp=spec.ramp if spec.ramp is not None else 2.0 * spec.period), "x"
+    if kind == "file_piston":
+        base = Path(case_source).parent if Path(case_source).is_file() else Path.cwd()
+        return FileMotion.from_file(base / spec.file), "x"
+    return Gate(open_at=spec.open_at, speed=spec.lift_speed), "z"
 
 
-__all__ = ["GoringPiston", "from_case"]
+__all__ = ["GoringPiston", "RegularPiston", "FileMotion", "MotionFileError", "Gate", "from_case"]
