@@ -363,6 +363,13 @@ class PressureProbe(_Strict):
     z: float
 
 
+class ForceProbe(_Strict):
+    """Fluid force on one of the case's solids [N per m width], as the sum of the fluid's
+    pressure and viscous forces on its boundary particles."""
+    name: str = Field(min_length=1)
+    solid: int = Field(ge=0, description="index into solids")
+
+
 class WaveGauge(_Strict):
     """Free-surface elevation at x: the highest z where the kernel-interpolated fluid fraction
     Σ Vⱼ W(r − rⱼ) reaches 0.5."""
@@ -389,6 +396,7 @@ class Case(_Strict):
     gauges: list[WaveGauge] = []
     gauge_interval: float | None = Field(None, gt=0, description="sampling interval of gauges and probes [s]")
     pressure_probes: list[PressureProbe] = []
+    forces: list[ForceProbe] = []
     source: str = "<memory>"
 
     @model_validator(mode="after")
@@ -411,8 +419,12 @@ class Case(_Strict):
         for k, pr in enumerate(self.pressure_probes):
             if not (x0 <= pr.x <= x1 and z0 <= pr.z <= z1):
                 raise ValueError(f"pressure_probes[{k}] ({pr.name}): ({pr.x}, {pr.z}) is outside the domain")
-        if (self.gauges or self.pressure_probes) and self.gauge_interval is None:
-            raise ValueError("gauge_interval: required when gauges or pressure probes are given")
+        for k, fp in enumerate(self.forces):
+            if fp.solid >= len(self.solids):
+                raise ValueError(f"forces[{k}] ({fp.name}): solid = {fp.solid}, but there are only "
+                                 f"{len(self.solids)} solids (indices 0…{len(self.solids) - 1})")
+        if (self.gauges or self.pressure_probes or self.forces) and self.gauge_interval is None:
+            raise ValueError("gauge_interval: required when gauges, pressure probes or forces are given")
         return self
 
 

@@ -163,8 +163,9 @@ def build_particles(case: Case, support: float, b: float):
     """Particle positions, velocities, densities and kinds for a case.
 
     Returns a dict of arrays: x, z, vx, vz, rho [SI], kind (0 fluid, 1 fixed boundary,
-    2 moving boundary), body (the wavemaker a moving particle belongs to, else −1) and the
-    number of boundary layers used. Mass is ρ0·dx·dz for every particle. Densities follow
+    2 moving boundary), body (the wavemaker or gate a moving particle belongs to, else −1),
+    solid (the index in ``case.solids`` of a fixed boundary particle, else −1) and the number
+    of boundary layers used. Mass is ρ0·dx·dz for every particle. Densities follow
     the hydrostatic pressure below each region's free surface (Tait inverted), so still
     water starts at rest; boundary particles take the hydrostatic density of the water
     column above them (never below ρ0).
@@ -208,7 +209,10 @@ def build_particles(case: Case, support: float, b: float):
     for s_i, arr in enumerate(b_ij):
         if arr.size == 0:
             raise CaseError(file, f"solids[{s_i}]", "solid produces no boundary particle at this resolution")
-    bij = np.unique(np.concatenate(b_ij), axis=0)
+    all_ij = np.concatenate(b_ij)
+    owner = np.concatenate([np.full(len(a), k, np.int16) for k, a in enumerate(b_ij)])
+    bij, first = np.unique(all_ij, axis=0, return_index=True)
+    solid_of = owner[first]  # where solids meet, a particle belongs to the first one listed
     # a fluid lattice site inside a solid's layers is an overlap the checks above missed
     # (still water is carved out of solids, so only clashes from explicit regions remain)
     clash = np.intersect1d(bij[:, 0] * 2_000_003 + bij[:, 1], fij[:, 0] * 2_000_003 + fij[:, 1])
@@ -230,6 +234,7 @@ def build_particles(case: Case, support: float, b: float):
             raise CaseError(file, key, "board overlaps the fluid")
         bij = np.concatenate([bij, mij])
         bodies = np.concatenate([bodies, np.full(mij.shape[0], k, np.int16)])
+        solid_of = np.concatenate([solid_of, np.full(mij.shape[0], -1, np.int16)])
     # dam-break gates: solid boxes that open during the run (bodies after the wavemakers)
     for g_k, gate in enumerate(case.gates):
         key = f"gates[{g_k}]"
@@ -240,8 +245,9 @@ def build_particles(case: Case, support: float, b: float):
         if np.intersect1d(gij[:, 0] * 2_000_003 + gij[:, 1], fij[:, 0] * 2_000_003 + fij[:, 1]).size:
             raise CaseError(file, key, "gate overlaps the fluid")
         keep_b = ~np.isin(bij[:, 0] * 2_000_003 + bij[:, 1], gij[:, 0] * 2_000_003 + gij[:, 1])
-        bij, bodies = bij[keep_b], bodies[keep_b]
+        bij, bodies, solid_of = bij[keep_b], bodies[keep_b], solid_of[keep_b]
         bij = np.concatenate([bij, gij])
+        solid_of = np.concatenate([solid_of, np.full(gij.shape[0], -1, np.int16)])
         bodies = np.concatenate([bodies, np.full(gij.shape[0], len(case.wavemakers) + g_k, np.int16)])
     bx = lat.x0 + (bij[:, 0] + 0.5) * lat.dx
     bz = lat.z0 + (bij[:, 1] + 0.5) * lat.dz
@@ -264,6 +270,7 @@ def build_particles(case: Case, support: float, b: float):
         "kind": np.concatenate([np.full(n_f, FLUID, np.int8),
                                 np.where(bodies >= 0, MOVING, BOUNDARY).astype(np.int8)]),
         "body": np.concatenate([np.full(n_f, -1, np.int16), bodies]),
+        "solid": np.concatenate([np.full(n_f, -1, np.int16), solid_of]),
         "layers": layers,
     }
 

@@ -141,10 +141,16 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         return ax, az - prm.g, dr, mu
 
     @nb.njit(**OPTS)
-    def boundary_particle(i, prm, x, z, vx, vz, rho, kind, vol, cell_start, key, ncx):
-        # DBC (Crespo et al. 2007): boundary particles obey continuity with the fluid around them
+    def boundary_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs, vol, cell_start, key, ncx):
+        # DBC (Crespo et al. 2007): boundary particles obey continuity with the fluid around them.
+        # Also returned: the fluid's force on the particle per unit mass [m/s²], the reaction to
+        # the pressure and viscous terms it exerts on its fluid neighbours (eq 3-13, 3-29).
         xi, zi, vxi, vzi, rhoi = x[i], z[i], vx[i], vz[i], rho[i]
+        pri, ci = pr2[i], cs[i]
+        m = prm.mass
         dr = 0.0
+        fx = 0.0
+        fz = 0.0
         cz = key // ncx
         cx = key - cz * ncx
         for rz in range(-R, R + 1):
@@ -158,13 +164,21 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 if r2 >= prm.r2max:
                     continue
                 fw = kf(math.sqrt(r2), prm.h)
-                dr += cont_pair(rhoi, vol[j], vxi - vx[j], vzi - vz[j], dx, dz, fw)
-        return dr
+                ir2 = 1.0 / (r2 + prm.eta2)
+                dvx = vxi - vx[j]
+                dvz = vzi - vz[j]
+                dr += cont_pair(rhoi, vol[j], dvx, dvz, dx, dz, fw)
+                px, pz = pres_pair(pri, pr2[j], dx, dz, fw)
+                vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rho[j], ci, cs[j])
+                fx += m * (px + vxa)
+                fz += m * (pz + vza)
+        return dr, fx, fz
 
     @nb.njit(parallel=True, **OPTS)
     def interact(prm, x, z, vx, vz, rho, kind, pr2, cs, vol, txx, txz, tzz, cell_start, keys, ncx,
                  ax, az, drho):
-        """Rates of every particle: acceleration [m/s²] (fluid) and dρ/dt [kg/m³/s] (all).
+        """Rates of every particle: dρ/dt [kg/m³/s]; for fluid the acceleration [m/s²], for
+        boundary particles the fluid's force on them per unit mass [m/s²] (no gravity).
         Returns (max |a|² over fluid [m²/s⁴], min over fluid of h/(cᵢ + maxⱼ|h vᵢⱼ·xᵢⱼ/r²|) [s])."""
         a2max = 0.0
         dtcv = np.inf
@@ -178,10 +192,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 a2max = max(a2max, a_x * a_x + a_z * a_z)
                 dtcv = min(dtcv, prm.h / (cs[i] + mu))
             else:
-                ax[i] = 0.0
-                az[i] = 0.0
-                drho[i] = boundary_particle(i, prm, x, z, vx, vz, rho, kind, vol, cell_start,
-                                            np.int64(keys[i]), ncx)
+                drho[i], ax[i], az[i] = boundary_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs, vol,
+                                                          cell_start, np.int64(keys[i]), ncx)
         return a2max, dtcv
 
     sps_pass = None

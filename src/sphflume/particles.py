@@ -3,7 +3,8 @@
 Rows 0…4 are x, z [m], vx, vz [m/s], ρ [kg/m³]; an integrator appends the rows it needs
 (previous velocity and density for Verlet, the start-of-step state for symplectic).
 ``kind`` is 0 for fluid, 1 for fixed and 2 for moving boundary; ``body`` is the wavemaker a
-moving particle belongs to (else −1); ``pid`` is the particle's original index. Rows x_ref,
+moving particle belongs to (else −1); ``solid`` the case solid a fixed boundary particle
+belongs to (else −1); ``pid`` is the particle's original index. Rows x_ref,
 z_ref keep each particle's initial position (a moving board's particles are placed from it).
 """
 from __future__ import annotations
@@ -16,7 +17,7 @@ BASE_FIELDS = ("x", "z", "vx", "vz", "rho", "x_ref", "z_ref")
 
 
 class ParticleSet:
-    def __init__(self, x, z, vx, vz, rho, kind, body=None, dtype=np.float64, extra_fields=()):
+    def __init__(self, x, z, vx, vz, rho, kind, body=None, solid=None, dtype=np.float64, extra_fields=()):
         self.fields = BASE_FIELDS + tuple(extra_fields)
         n = x.size
         self.f = np.zeros((len(self.fields), n), dtype)
@@ -25,6 +26,8 @@ class ParticleSet:
         self.kind = np.ascontiguousarray(kind, np.int8)
         self.body = np.full(n, -1, np.int16) if body is None else np.ascontiguousarray(body, np.int16)
         self._bbuf = np.empty_like(self.body)
+        self.solid = np.full(n, -1, np.int16) if solid is None else np.ascontiguousarray(solid, np.int16)
+        self._sbuf = np.empty_like(self.solid)
         self.pid = np.arange(n, dtype=np.uint32)
         self._fbuf = np.empty_like(self.f)
         self._kbuf = np.empty_like(self.kind)
@@ -56,6 +59,8 @@ class ParticleSet:
         self.pid, self._pbuf = self._pbuf, self.pid
         gather(self.body, perm, self._bbuf)
         self.body, self._bbuf = self._bbuf, self.body
+        gather(self.solid, perm, self._sbuf)
+        self.solid, self._sbuf = self._sbuf, self.solid
 
     def in_original_order(self, name: str) -> np.ndarray:
         """A copy of a field in the particles' original order (as built from the case)."""

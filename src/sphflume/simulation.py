@@ -18,6 +18,7 @@ import numpy as np
 from . import __version__, eos, geometry, integrators, loops, timestep, wavemakers
 from .case import Case, CaseError
 from .neighbours import CellList, Grid, gather
+from .forces import ForceLog
 from .gauges import PressureProbes, WaveGauges
 from .output import BoardLog, VtkWriter, read_pvd, read_vtu, write_json
 from .particles import ParticleSet
@@ -84,7 +85,8 @@ class Simulation:
         dtype = np.float32 if sch.precision == "float32" else np.float64
         self.integrator = integrators.get(sch)
         self.particles = ParticleSet(built["x"], built["z"], built["vx"], built["vz"], built["rho"],
-                                     built["kind"], built["body"], dtype, self.integrator.extra_fields)
+                                     built["kind"], built["body"], built["solid"], dtype,
+                                     self.integrator.extra_fields)
         try:
             laws = [wavemakers.from_case(b, fl.gravity, case.source) for b in [*case.wavemakers, *case.gates]]
         except wavemakers.MotionFileError as err:
@@ -207,6 +209,9 @@ class Simulation:
         probes = PressureProbes(self, self.case.pressure_probes, self.out_dir) if self.case.pressure_probes else None
         if probes:
             self.add_callback(probes, self.case.gauge_interval)
+        forces = ForceLog(self.case.forces, self.out_dir) if self.case.forces else None
+        if forces:
+            self.add_callback(forces, self.case.gauge_interval)
         boards = BoardLog(self.boards, self.out_dir) if self.boards else None
         if boards:
             self.add_callback(boards, min(0.01, self.case.time.output_interval))
@@ -242,7 +247,7 @@ class Simulation:
             if bar is not None:
                 bar.update(min(self.t, self.end_time), rate="")
         wall = time.perf_counter() - wall0
-        for log in (gauges, probes, boards):
+        for log in (gauges, probes, forces, boards):
             if log:
                 log.close()
         if status == "completed" and writer and writer.frames[-1][0] < self.t - 1e-12 and \
@@ -270,6 +275,7 @@ class Simulation:
             "wavemakers": [b.describe() for b in self.boards],
             "gauges": [g.model_dump() for g in self.case.gauges],
             "pressure_probes": [g.model_dump() for g in self.case.pressure_probes],
+            "forces": [g.model_dump() for g in self.case.forces],
             "t_end": self.t,
             "steps": self.steps,
             "force_evaluations": self.evaluations - 1,

@@ -1,0 +1,34 @@
+"""Forces on structures from the fluid's forces on their boundary particles."""
+import numpy as np
+
+import sphflume
+from conftest import make_case
+from sphflume.forces import read_forces
+
+
+def test_hydrostatic_force_on_a_wall_and_the_weight_on_the_tank(tmp_out):
+    # still water d = 0.5 m between the tank's left wall and a vertical wall at x = 0.8 m
+    # (dx = 0.01, c0 = 20√(gd)); time-means over the settled second t = 0.5…1.5 s.
+    d, dx = 0.5, 0.01
+    case = make_case(domain=dict(x=[0.0, 1.0], z=[0.0, 0.8]), resolution=dict(dx=dx, coef_dx=1.4142136),
+                     eos=dict(coef_sound=20.0), time=dict(end=1.5, output_interval=1.5),
+                     fluid_regions=[dict(type="box", x=[0.0, 0.8], z=[0.0, d])],
+                     solids=[dict(type="wall", x=[0.8, 0.9], z=[0.0, 0.7]),
+                             dict(type="tank", x=[0.0, 1.0], z=[0.0, 0.8])],
+                     forces=[dict(name="wall", solid=0), dict(name="tank", solid=1)], gauge_interval=0.02)
+    sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
+    sim.run()
+    names, a = read_forces(tmp_out / "forces.csv")
+    assert names == ["wall_Fx", "wall_Fz", "tank_Fx", "tank_Fz"]
+    m = a[a[:, 0] >= 0.5].mean(axis=0)
+    F = 0.5 * 1000 * 9.81 * d * d       # ½ ρ g d² = 1226 N/m
+    W = sim.fluid_mass() * 9.81          # the water's weight [N/m]
+    # the bed carries the weight: momentum is conserved pair by pair, so once settled the
+    # time-mean is exact to the ringing's residue (measured 1.0001): 0.2 %
+    assert abs(-m[4] / W - 1) < 2e-3
+    # horizontal: ½ρgd² on the wall, the same and opposite on the tank's left wall, within 2 %
+    # (measured −1.0 % at dx = 0.01, −2.0 % at dx = 0.02: the top half-spacing of the column,
+    # where the kernel is truncated, carries less than its hydrostatic share; first order in dx)
+    assert abs(m[1] / F - 1) < 0.02, m[1] / F
+    assert abs(-m[3] / F - 1) < 0.02, m[3] / F
+    assert abs(m[2]) < 0.01 * F         # and no lift on a vertical wall
