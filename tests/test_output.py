@@ -33,6 +33,9 @@ def test_frames_run_json_and_mass(tmp_out):
     assert info["status"] == "completed" and info["steps"] > 0
     assert info["particles"]["fluid"] == n_f and info["particles"]["total"] == sim.particles.n
     assert info["particle_steps_per_s"] > 0 and info["case"]["name"] == "test"
+    # still water starting hydrostatic: the largest density variation is the bottom row's,
+    # (1 + γ g d/c0²)^(1/γ) − 1 = 1.07^(1/7) − 1 = 0.97 % at c0 = 10√(gd), give or take ringing
+    assert 0.009 < info["max_density_variation"] < 0.012
     # mass is carried by particles that are never created or destroyed: exactly conserved,
     # and every original particle is still present exactly once after all the reorders
     last = res.frame(-1)

@@ -119,13 +119,12 @@ class Simulation:
         self.dt_cfl0 = sch.cfl * h / self.c0
         st = case.stability
         self.watch = Watch(x0, x1, z0, z1, st.rho_min * fl.rho0, st.rho_max * fl.rho0,
-                           st.dt_min if st.dt_min is not None else 1e-3 * self.dt_cfl0)
+                           st.dt_min if st.dt_min is not None else 1e-3 * self.dt_cfl0, rho0=fl.rho0)
         self.t = 0.0
         self.steps = 0
         self.evaluations = 0
         self.callbacks: list[Callback] = []
         self.dt_min_seen, self.dt_max_seen = math.inf, 0.0
-        self.max_density_variation = 0.0
 
     # ------------------------------------------------------------------ physics of one evaluation
 
@@ -281,6 +280,7 @@ class Simulation:
             "force_evaluations": self.evaluations - 1,
             "dt": {"min": self.dt_min_seen if self.steps else None, "max": self.dt_max_seen if self.steps else None,
                    "mean": self.t / self.steps if self.steps else None},
+            "max_density_variation": self.watch.max_density_variation,
             "compile_s": compile_s,
             "wall_s": wall,
             "particle_steps_per_s": p.n * self.steps / wall if wall > 0 else None,

@@ -41,12 +41,16 @@ def _code(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi):
 
 
 @nb.njit(parallel=True, **OPTS)
-def _count_bad(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi):
+def _count_bad(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi, rho0):
+    """Unhealthy particles, and the fluid's max |ρ − ρ0|/ρ0 (the thesis' table 6-1 check)."""
     bad = 0
+    var = 0.0
     for i in nb.prange(x.size):
         if _code(x[i], z[i], vx[i], vz[i], rho[i], kind[i], xlo, xhi, zlo, zhi, rlo, rhi) != OK:
             bad += 1
-    return bad
+        if kind[i] == 0:
+            var = max(var, abs(rho[i] - rho0) / rho0)
+    return bad, var
 
 
 @nb.njit(**OPTS)
@@ -68,13 +72,19 @@ class Watch:
     rho_lo: float
     rho_hi: float
     dt_min: float
+    rho0: float = 1000.0
+    max_density_variation: float = 0.0   # over the run so far
+    density_variation: float = 0.0       # at the last check
 
     def check(self, particles, t: float, step: int, dt: float) -> None:
         """Raise :class:`Unstable` if the particles or the step are not healthy."""
         p = particles
         args = (p.x, p.z, p.vx, p.vz, p.rho, p.kind,
                 self.xlo, self.xhi, self.zlo, self.zhi, self.rho_lo, self.rho_hi)
-        if _count_bad(*args):
+        bad, var = _count_bad(*args, self.rho0)
+        self.density_variation = var
+        self.max_density_variation = max(self.max_density_variation, var)
+        if bad:
             i, code = _first_bad(*args)
             kind = "fluid" if p.kind[i] == 0 else "boundary"
             details = dict(reason=_REASONS[code], particle=int(p.pid[i]), kind=kind,
