@@ -7,10 +7,9 @@ the fluid's force on the solid [N per m width]. (The thesis' sampling-volume met
 """
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
-import numpy as np
+from .output import CsvLog, read_series
 
 
 def solid_force(sim, solid: int) -> tuple[float, float]:
@@ -26,25 +25,16 @@ class ForceLog:
 
     def __init__(self, probes, folder: Path):
         self.probes = probes
-        self.path = Path(folder) / "forces.csv"
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._fh = open(self.path, "w", newline="")
-        self._csv = csv.writer(self._fh)
-        self._csv.writerow(["t"] + [f"{p.name}_{c}" for p in probes for c in ("Fx", "Fz")])
+        self.log = CsvLog(Path(folder) / "forces.csv", [f"{p.name}_{c}" for p in probes for c in ("Fx", "Fz")])
 
     def __call__(self, sim) -> None:
-        vals = [f"{sim.t:.6f}"]
+        vals = []
         for pr in self.probes:
-            vals += [f"{v:.4f}" for v in solid_force(sim, pr.solid)]
-        self._csv.writerow(vals)
-        self._fh.flush()
+            vals += solid_force(sim, pr.solid)
+        self.log.row(sim.t, vals, ".4f")
 
     def close(self) -> None:
-        self._fh.close()
+        self.log.close()
 
 
-def read_forces(path) -> tuple[list[str], np.ndarray]:
-    """(column names after t, rows) of a forces.csv."""
-    with open(path) as fh:
-        names = fh.readline().strip().split(",")[1:]
-    return names, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+read_forces = read_series  # (column names after t, rows) of a forces.csv

@@ -11,10 +11,11 @@ found on a grid of spacing dz/4 and refined by linear interpolation between its 
 """
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import numpy as np
+
+from .output import CsvLog, read_series
 
 
 class WaveGauges:
@@ -31,11 +32,7 @@ class WaveGauges:
         self.pz = np.tile(self.zs, self.x.size)
         self._w = np.zeros(self.px.size)
         self._wf = np.zeros(self.px.size)
-        self.path = Path(folder) / "gauges.csv"
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._fh = open(self.path, "w", newline="")
-        self._csv = csv.writer(self._fh)
-        self._csv.writerow(["t"] + self.names)
+        self.log = CsvLog(Path(folder) / "gauges.csv", self.names)
 
     def surface(self, sim) -> np.ndarray:
         """Surface elevation [m] at every gauge now (NaN where the gauge is dry)."""
@@ -60,11 +57,10 @@ class WaveGauges:
 
     def __call__(self, sim) -> None:
         """Sample every gauge and append the row (flushed: a run that stops keeps it)."""
-        self._csv.writerow([f"{sim.t:.6f}"] + [f"{v:.6f}" for v in self.surface(sim)])
-        self._fh.flush()
+        self.log.row(sim.t, self.surface(sim), ".6f")
 
     def close(self) -> None:
-        self._fh.close()
+        self.log.close()
 
 
 class PressureProbes:
@@ -77,11 +73,7 @@ class PressureProbes:
         self._w = np.zeros(self.px.size)
         self._wp = np.zeros(self.px.size)
         self._p = np.zeros(sim.particles.n)
-        self.path = Path(folder) / "pressure.csv"
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._fh = open(self.path, "w", newline="")
-        self._csv = csv.writer(self._fh)
-        self._csv.writerow(["t"] + self.names)
+        self.log = CsvLog(Path(folder) / "pressure.csv", self.names)
 
     def pressure(self, sim) -> np.ndarray:
         """Pressure [Pa] at every probe now."""
@@ -96,15 +88,12 @@ class PressureProbes:
 
     def __call__(self, sim) -> None:
         """Sample every probe and append the row (flushed)."""
-        self._csv.writerow([f"{sim.t:.6f}"] + [f"{v:.3f}" for v in self.pressure(sim)])
-        self._fh.flush()
+        self.log.row(sim.t, self.pressure(sim), ".3f")
 
     def close(self) -> None:
-        self._fh.close()
+        self.log.close()
 
 
 def read_gauges(path) -> tuple[list[str], np.ndarray]:
-    """(gauge names, array of rows t, z_1, z_2, …) from a gauges.csv."""
-    with open(path) as fh:
-        names = fh.readline().strip().split(",")[1:]
-    return names, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    """(gauge or probe names, rows t, v_1, v_2, …) from a gauges.csv or pressure.csv."""
+    return read_series(path)

@@ -61,25 +61,47 @@ class VtkWriter:
         tmp.replace(self.folder / "particles.pvd")
 
 
-class BoardLog:
-    """The wavemaker boards' trajectories, ``wavemakers.csv``: t [s], then X [m] and U [m/s]
-    of each board (as the thesis' figs 6-1 and 6-13)."""
+class CsvLog:
+    """A time series written row by row and flushed, so a run that stops keeps every row."""
 
-    def __init__(self, laws, folder: Path):
-        self.laws = laws
-        self._fh = open(Path(folder) / "wavemakers.csv", "w")
-        cols = [f"{c}{k}" for k in range(len(laws)) for c in ("X", "U")]
-        self._fh.write(",".join(["t"] + cols) + "\n")
+    def __init__(self, path: Path, columns: list[str]):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._fh = open(self.path, "w", newline="")
+        self._fh.write(",".join(["t"] + list(columns)) + "\n")
 
-    def __call__(self, sim) -> None:
-        vals = [f"{sim.t:.6f}"]
-        for law in self.laws:
-            vals += [f"{float(law.displacement(sim.t)):.7f}", f"{float(law.velocity(sim.t)):.7f}"]
-        self._fh.write(",".join(vals) + "\n")
+    def row(self, t: float, values, fmt: str = ".6g") -> None:
+        self._fh.write(",".join([f"{t:.6f}"] + [format(float(v), fmt) for v in values]) + "\n")
         self._fh.flush()
 
     def close(self) -> None:
         self._fh.close()
+
+
+def read_series(path) -> tuple[list[str], np.ndarray]:
+    """(column names after t, rows t, v1, v2, …) of a CSV time series written by ``CsvLog``."""
+    with open(path) as fh:
+        names = fh.readline().strip().split(",")[1:]
+    return names, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+
+
+class BoardLog:
+    """The moving boards' trajectories, ``wavemakers.csv``: t [s], then X [m] and U [m/s]
+    of each board (as the thesis' figs 6-1 and 6-13)."""
+
+    def __init__(self, laws, folder: Path):
+        self.laws = laws
+        self.log = CsvLog(Path(folder) / "wavemakers.csv",
+                          [f"{c}{k}" for k in range(len(laws)) for c in ("X", "U")])
+
+    def __call__(self, sim) -> None:
+        vals = []
+        for law in self.laws:
+            vals += [law.displacement(sim.t), law.velocity(sim.t)]
+        self.log.row(sim.t, vals, ".7f")
+
+    def close(self) -> None:
+        self.log.close()
 
 
 def read_vtu(path: str | Path) -> dict[str, np.ndarray]:
