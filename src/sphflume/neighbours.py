@@ -107,10 +107,6 @@ class CellList:
         counting_sort(self.keys, g.ncells, self.cell_start, self.perm)
         return self.perm
 
-    def rebuild_starts(self):
-        """After reordering, recompute cell keys in the new order (sorted, so cheap to check)."""
-        self.keys[:] = self.keys[self.perm]
-
 
 def brute_force_pairs(x, z, radius):
     """All pairs (i, j), i ≠ j, closer than ``radius``: a reference for the tests, O(N²)."""

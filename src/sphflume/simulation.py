@@ -181,9 +181,9 @@ class Simulation:
             raise ValueError(f"callback interval must be > 0 s, got {interval}")
         self.callbacks.append(Callback(fn, interval))
 
-    def _due(self, final=False):
+    def _due(self):
         for cb in self.callbacks:
-            if self.t >= cb.next_t - 1e-12 or final:
+            if self.t >= cb.next_t - 1e-12:
                 cb.fn(self)
                 while cb.next_t <= self.t + 1e-12:
                     cb.next_t += cb.interval
