@@ -87,10 +87,12 @@ class Simulation:
         self.particles = ParticleSet(built["x"], built["z"], built["vx"], built["vz"], built["rho"],
                                      built["kind"], built["body"], built["solid"], dtype,
                                      self.integrator.extra_fields)
-        try:
-            laws = [wavemakers.from_case(b, fl.gravity, case.source) for b in [*case.wavemakers, *case.gates]]
-        except wavemakers.MotionFileError as err:
-            raise CaseError(case.source, "wavemakers", str(err)) from None
+        laws = []
+        for k, b in enumerate([*case.wavemakers, *case.gates]):
+            try:
+                laws.append(wavemakers.from_case(b, fl.gravity, case.source))
+            except wavemakers.MotionFileError as err:
+                raise CaseError(case.source, f"wavemakers[{k}].file", str(err)) from None
         self.boards = [law for law, _ in laws]
         self._board_axis = np.array([axis == "z" for _, axis in laws], bool)
         nb_ = max(1, len(self.boards))
