@@ -205,3 +205,11 @@ def test_gate_holds_then_releases(tmp_out, lift_speed):
     lift = sim.particles.z[gate] - sim.particles.row("z_ref")[gate]
     expected = 1.0e3 if lift_speed is None else lift_speed * (sim.t - 0.2)
     assert np.allclose(lift, expected)
+
+
+def test_missing_motion_file_is_a_case_error(tmp_path):
+    from sphflume.case import CaseError
+    case = _flume(wavemakers=[dict(type="file_piston", x=0.0, z=[0.0, 0.4], file="absent.csv")])
+    with pytest.raises(CaseError) as err:
+        sphflume.Simulation(case, out_dir=tmp_path, progress=False)
+    assert "wavemakers[0].file" in str(err.value) and "no such motion file" in str(err.value)
