@@ -88,9 +88,9 @@ class Simulation:
                                      built["kind"], built["body"], built["solid"], dtype,
                                      self.integrator.extra_fields)
         laws = []
-        for k, b in enumerate([*case.wavemakers, *case.gates]):
+        for k, spec in enumerate([*case.wavemakers, *case.gates]):
             try:
-                laws.append(wavemakers.from_case(b, fl.gravity, case.source))
+                laws.append(wavemakers.from_case(spec, fl.gravity, case.source))
             except wavemakers.MotionFileError as err:
                 raise CaseError(case.source, f"wavemakers[{k}].file", str(err)) from None
         self.boards = [law for law, _ in laws]
