@@ -131,12 +131,22 @@ class Simulation:
     # ------------------------------------------------------------------ physics of one evaluation
 
     def refresh(self) -> None:
-        """Sort the particles by cell and compute their pressure, sound speed and volume."""
+        """Sort the particles by cell and compute their pressure, sound speed and volume, for
+        probes between steps. The last evaluation's rates are reordered with the particles, so
+        whatever reads them afterwards (force probes) still sees each particle's own values."""
+        perm = self._sort()
+        r, buf = self.rates, self._pr2  # _pr2 is recomputed below: free as a buffer
+        for name in ("ax", "az", "drho"):
+            gather(getattr(r, name), perm, buf)
+            getattr(r, name)[:] = buf
+        loops.state_pass(self.params, self.particles.rho, self._pr2, self._cs, self._vol)
+
+    def _sort(self) -> np.ndarray:
         p, c = self.particles, self.cells
         perm = c.sort(p.x, p.z)
         p.reorder(perm)
         gather(c.keys, perm, self._keys_sorted)  # cell keys in the new order
-        loops.state_pass(self.params, p.rho, self._pr2, self._cs, self._vol)
+        return perm
 
     def volumes(self) -> np.ndarray:
         """Particle volumes m/ρ [m² per m width] as of the last refresh."""
@@ -145,7 +155,8 @@ class Simulation:
     def evaluate(self) -> Rates:
         """Sort the particles by cell, then compute every particle's rates."""
         p, c, prm, r = self.particles, self.cells, self.params, self.rates
-        self.refresh()
+        self._sort()  # the rates are about to be recomputed: no need to carry them along
+        loops.state_pass(prm, p.rho, self._pr2, self._cs, self._vol)
         keys = self._keys_sorted
         txx, txz, tzz = self._tau
         if self.loops.uses_sps:
