@@ -64,10 +64,11 @@ def test_still_water_over_beach_and_seawall_builds():
     assert near_wall.sum() > 10
     wet_area = 10.0 * 0.2 + 0.5 * 4.0 * 0.2  # flat part + the wedge over the beach up to x = 14
     n = fl.sum()
-    # the water keeps half a spacing clear of the 4 m of beach under it (as the lattice does
-    # at a wall), so it holds wet_area − 4.0·dx/2; the staircase of the lattice along the
-    # slope is allowed a quarter spacing more (measured: 2.360 m² against 2.360 m²)
-    assert abs(n * dx * dx - (wet_area - 4.0 * dx / 2)) < 4.0 * dx / 4
+    # every lattice point outside the solids is water (no clearance along the beach, so fluid
+    # and boundary particles make one unbroken lattice): the count matches the area to the
+    # staircase of the lattice along the 4 m of slope, a quarter spacing on average
+    # (measured: 2.3968 m² against 2.4 m²)
+    assert abs(n * dx * dx - wet_area) < 4.0 * dx / 4
 
 
 @pytest.mark.parametrize("solid,words", [

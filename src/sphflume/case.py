@@ -113,7 +113,9 @@ class Scheme(_Strict):
     smagorinsky: float = Field(0.12, gt=0, description="SPS Smagorinsky constant Cs")
     blending: float = Field(0.0066, ge=0, description="SPS blending constant CI")
     cfl: float = Field(0.2, gt=0, le=1, description="CFL number ζ (eq 3-23)")
-    boundary: Literal["dbc"] = "dbc"
+    boundary: Literal["dbc", "mdbc"] = Field("dbc", description="dbc: boundary particles integrate "
+                                             "continuity (Crespo et al. 2007); mdbc: their density is "
+                                             "extrapolated from a ghost node in the fluid (English et al. 2021)")
     precision: Literal["float64", "float32"] = "float64"
 
     @model_validator(mode="after")
@@ -342,7 +344,29 @@ class FilePistonMaker(_Strict):
     _check = field_validator("z")(lambda v: _ordered(v))
 
 
-Wavemaker = Annotated[Union[GoringPistonMaker, RegularPistonMaker, FilePistonMaker], Field(discriminator="type")]
+class FileFlapMaker(_Strict):
+    """Flap hinged at (x, hinge_z), turning rigidly; the file gives t, X[, U]: the horizontal
+    displacement [m] (and velocity [m/s]) of the board at height ``reference_z`` (default: the
+    board's top), so the angle from the vertical is atan(X / (reference_z − hinge_z))."""
+    type: Literal["file_flap"]
+    x: float
+    z: Pair
+    file: str = Field(min_length=1)
+    hinge_z: float | None = Field(None, description="hinge height [m]; default z[0]")
+    reference_z: float | None = Field(None, description="height of the displacement in the file [m]; default z[1]")
+    _check = field_validator("z")(lambda v: _ordered(v))
+
+    @model_validator(mode="after")
+    def _above_hinge(self):
+        hz = self.z[0] if self.hinge_z is None else self.hinge_z
+        rz = self.z[1] if self.reference_z is None else self.reference_z
+        if not rz > hz:
+            raise ValueError(f"reference_z = {rz} must be above the hinge (hinge_z = {hz})")
+        return self
+
+
+Wavemaker = Annotated[Union[GoringPistonMaker, RegularPistonMaker, FilePistonMaker, FileFlapMaker],
+                      Field(discriminator="type")]
 
 
 class Gate(_Strict):
@@ -363,11 +387,75 @@ class PressureProbe(_Strict):
     z: float
 
 
-class ForceProbe(_Strict):
-    """Fluid force on one of the case's solids [N per m width], as the sum of the fluid's
-    pressure and viscous forces on its boundary particles."""
+class FaceProbes(_Strict):
+    """Pressure probes along a named face of a solid (``faces``): at the given x (sloping or
+    horizontal faces) or z (vertical faces) positions on the face, or ``count`` points spread
+    evenly along it, each moved ``offset`` [m] off the face into the fluid. Probe k is named
+    ``{name}{k+1}``."""
     name: str = Field(min_length=1)
     solid: int = Field(ge=0, description="index into solids")
+    face: str = Field(min_length=1)
+    x: list[float] | None = None
+    z: list[float] | None = None
+    count: int | None = Field(None, ge=1)
+    offset: float = Field(0.0, ge=0, description="distance off the face along its normal [m]")
+
+    @model_validator(mode="after")
+    def _one_rule(self):
+        if sum(v is not None for v in (self.x, self.z, self.count)) != 1:
+            raise ValueError("give exactly one of x, z or count")
+        return self
+
+
+class ForceProbe(_Strict):
+    """Fluid force on one of the case's solids [N per m width, or on ``width`` b].
+
+    method = "boundary": the sum of the fluid's pressure and viscous forces on the solid's
+    boundary particles. method = "sampling": the thesis' sampling-volume method on one face
+    (eqs 5-1 … 5-5): a column of sample boxes (``box`` = [across, along] the face [m]) centred
+    ``offset`` off the face, along the face between heights ``z``; each box's mean particle
+    pressure times its length along the face, acting along the face's inward normal."""
+    name: str = Field(min_length=1)
+    solid: int = Field(ge=0, description="index into solids")
+    method: Literal["boundary", "sampling"] = "boundary"
+    width: float = Field(1.0, gt=0, description="width b the force acts on [m]")
+    face: str | None = None
+    offset: float | None = Field(None, gt=0, description="sampling: column centre off the face [m]; default dx")
+    box: Pair | None = Field(None, description="sampling: box size across × along the face [m]; default 2dx × 2dz")
+    z: Pair | None = Field(None, description="sampling: height range [m]; default the whole face")
+    extrapolate: bool | None = Field(None, description="sampling: extrapolate p̄ to the face from a "
+                                     "second column at twice the offset; default true")
+
+    @model_validator(mode="after")
+    def _method_options(self):
+        if self.method == "sampling" and self.face is None:
+            raise ValueError("method = 'sampling' needs face")
+        if self.method == "boundary" and any(v is not None for v in (self.face, self.offset, self.box, self.z,
+                                                                      self.extrapolate)):
+            raise ValueError("face, offset, box, z and extrapolate apply to method = 'sampling' only")
+        if self.box is not None and not (self.box[0] > 0 and self.box[1] > 0):
+            raise ValueError(f"box must be two positive lengths, got {list(self.box)}")
+        if self.z is not None:
+            _ordered(self.z)
+        return self
+
+
+class VelocityProfile(_Strict):
+    """Mean fluid velocity in ``boxes`` sample boxes stacked over the heights ``z`` at ``x``,
+    each ``width`` wide (default 2 dx) (the thesis' VELOCITY option)."""
+    name: str = Field(min_length=1)
+    x: float
+    z: Pair
+    boxes: int = Field(10, ge=1)
+    width: float | None = Field(None, gt=0)
+    _check = field_validator("z")(lambda v: _ordered(v))
+
+
+class Overtopping(_Strict):
+    """Volume of water [m³ per m width] that has crossed the section at ``x`` (net, towards +x)
+    since t = 0, and the discharge Q = dV/dt [m³/s per m]."""
+    name: str = Field(min_length=1)
+    x: float
 
 
 class WaveGauge(_Strict):
@@ -396,7 +484,14 @@ class Case(_Strict):
     gauges: list[WaveGauge] = []
     gauge_interval: float | None = Field(None, gt=0, description="sampling interval of gauges and probes [s]")
     pressure_probes: list[PressureProbe] = []
+    face_probes: list[FaceProbes] = []
     forces: list[ForceProbe] = []
+    velocity_profiles: list[VelocityProfile] = []
+    overtopping: list[Overtopping] = []
+    pressure_interval: float | None = Field(None, gt=0, description="[s]; default gauge_interval")
+    force_interval: float | None = Field(None, gt=0, description="[s]; default gauge_interval")
+    velocity_interval: float | None = Field(None, gt=0, description="[s]; default gauge_interval")
+    overtopping_interval: float | None = Field(None, gt=0, description="[s]; default gauge_interval")
     source: str = "<memory>"
 
     @model_validator(mode="after")
@@ -423,9 +518,35 @@ class Case(_Strict):
             if fp.solid >= len(self.solids):
                 raise ValueError(f"forces[{k}] ({fp.name}): solid = {fp.solid}, but there are only "
                                  f"{len(self.solids)} solids (indices 0…{len(self.solids) - 1})")
-        if (self.gauges or self.pressure_probes or self.forces) and self.gauge_interval is None:
-            raise ValueError("gauge_interval: required when gauges, pressure probes or forces are given")
+        for what, items in (("face_probes", self.face_probes), ("forces", self.forces)):
+            for k, fp in enumerate(items):
+                if fp.solid >= len(self.solids):
+                    raise ValueError(f"{what}[{k}] ({fp.name}): solid = {fp.solid}, but there are only "
+                                     f"{len(self.solids)} solids (indices 0…{len(self.solids) - 1})")
+        for what, items in (("velocity_profiles", self.velocity_profiles), ("overtopping", self.overtopping)):
+            names = [g.name for g in items]
+            if len(set(names)) != len(names):
+                raise ValueError(f"{what}: two share a name")
+            for k, g in enumerate(items):
+                if not x0 <= g.x <= x1:
+                    raise ValueError(f"{what}[{k}] ({g.name}): x = {g.x} is outside the domain x = [{x0}, {x1}]")
+        for k, vp in enumerate(self.velocity_profiles):
+            if vp.z[0] < z0 or vp.z[1] > z1:
+                raise ValueError(f"velocity_profiles[{k}] ({vp.name}): z = {list(vp.z)} leaves the domain z = [{z0}, {z1}]")
+        for what, items in (("gauges", self.gauges), ("pressure", self.pressure_probes or self.face_probes),
+                            ("force", self.forces), ("velocity", self.velocity_profiles),
+                            ("overtopping", self.overtopping)):
+            own = None if what == "gauges" else getattr(self, f"{what}_interval")
+            if items and own is None and self.gauge_interval is None:
+                raise ValueError(f"gauge_interval: required when {what} probes are given "
+                                 f"(or give {what}_interval)" if what != "gauges" else
+                                 "gauge_interval: required when gauges are given")
         return self
+
+    def interval(self, what: str) -> float:
+        """Sampling interval [s] of one kind of measurement (its own, else gauge_interval)."""
+        own = None if what == "gauges" else getattr(self, f"{what}_interval")
+        return own if own is not None else self.gauge_interval
 
 
 # ----------------------------------------------------------------------------------------------

@@ -1,14 +1,26 @@
-"""Forces on structures: the sum of the fluid's forces on a solid's boundary particles.
+"""Forces on structures [N per m width, or on a width b], two ways.
 
-Each boundary particle carries, from the last force evaluation, the reaction to the pressure
-and viscous terms it exerted on its fluid neighbours (``loops``): summed over a solid, that is
-the fluid's force on the solid [N per m width]. (The thesis' sampling-volume method, eqs 5-1 …
-5-5, is the other way, to come with issue 3's sampling columns.)
+``boundary``: each boundary particle carries, from the last force evaluation, the reaction to
+the pressure and viscous terms it exerted on its fluid neighbours (``loops``); summed over a
+solid, that is the fluid's force on the solid.
+
+``sampling``: the thesis' sampling-volume method (§5.3, eqs 5-1 … 5-5). In axes turned to the
+face — q = (r − a)·n across it, s = (r − a)·t along it (eqs 5-4, 5-5 with the origin at the
+face's end a) — a column of boxes Δq × Δs centred at q = offset is stacked along the face;
+each box's arithmetic mean particle pressure p̄ acts on its length Δs of the face (eqs 5-1,
+5-2), along −n. Boxes with no particle (dry) carry nothing. Because a box centred off the
+face reads the pressure there, not on the face, a second column at twice the offset is read
+too and p̄ is extrapolated linearly to q = 0 (``extrapolate``, on by default; off gives the
+thesis' plain method, which reads low by ≈ ρ g n_z·offset in still water).
 """
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
+from .faces import face_of
+from .loops import pressure_field
 from .output import CsvLog, read_series
 
 
@@ -20,17 +32,72 @@ def solid_force(sim, solid: int) -> tuple[float, float]:
     return float(m * r.ax[mine].sum()), float(m * r.az[mine].sum())
 
 
-class ForceLog:
-    """Writes ``forces.csv``: t [s], then Fx and Fz [N/m] of each force probe."""
+def column_means(q, s, p, offset, dq, edges):
+    """Mean pressure [Pa] of the particles in each box [offset ± dq/2] × [edges[k], edges[k+1]]
+    (NaN where a box is empty)."""
+    sel = np.abs(q - offset) <= 0.5 * dq
+    k = np.searchsorted(edges, s[sel], side="right") - 1
+    ok = (k >= 0) & (k < edges.size - 1)
+    n = np.bincount(k[ok], minlength=edges.size - 1).astype(float)
+    tot = np.bincount(k[ok], weights=p[sel][ok], minlength=edges.size - 1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(n > 0, tot / n, np.nan)
 
-    def __init__(self, probes, folder: Path):
+
+class SamplingColumn:
+    """The sampling-volume force on one face (see the module docstring)."""
+
+    def __init__(self, sim, k: int, probe):
+        case = sim.case
+        self.face = f = face_of(case, f"forces[{k}].face", probe.solid, probe.face)
+        dx, dz = case.resolution.dx, case.resolution.spacing_z
+        self.offset = probe.offset if probe.offset is not None else dx
+        self.dq, ds = probe.box if probe.box is not None else (2.0 * dx, 2.0 * dz)
+        s0, s1 = 0.0, f.length
+        if probe.z is not None and abs(f.t[1]) > 1e-9:
+            a, b = sorted(((probe.z[0] - f.a[1]) / f.t[1], (probe.z[1] - f.a[1]) / f.t[1]))
+            s0, s1 = max(s0, a), min(s1, b)
+        n = max(1, int(round((s1 - s0) / ds)))
+        self.edges = np.linspace(s0, s1, n + 1)
+        self.extrapolate = probe.extrapolate is not False
+        self._p = np.zeros(sim.particles.n)
+
+    def pressures(self, sim) -> np.ndarray:
+        """Pressure [Pa] the face carries at each box along it."""
+        p, f = sim.particles, self.face
+        pressure_field(sim.params, p.rho, self._p)
+        fl = p.kind == 0
+        rx, rz = p.x[fl] - f.a[0], p.z[fl] - f.a[1]
+        q = rx * f.n[0] + rz * f.n[1]
+        s = rx * f.t[0] + rz * f.t[1]
+        pr = self._p[fl]
+        p1 = column_means(q, s, pr, self.offset, self.dq, self.edges)
+        if self.extrapolate:
+            p2 = column_means(q, s, pr, 2.0 * self.offset, self.dq, self.edges)
+            p1 = np.where(np.isfinite(p2), 2.0 * p1 - p2, p1)
+        return np.nan_to_num(p1, nan=0.0)
+
+    def force(self, sim) -> tuple[float, float]:
+        """(Fx, Fz) [N/m] on the face: Σ p̄ Δs along −n (eqs 5-1, 5-2)."""
+        F = float(np.sum(self.pressures(sim) * np.diff(self.edges)))
+        return -F * self.face.n[0], -F * self.face.n[1]
+
+
+class ForceLog:
+    """Writes ``forces.csv``: t [s], then Fx and Fz [N] of each force probe (per metre width,
+    times the probe's ``width``)."""
+
+    def __init__(self, sim, probes, folder: Path):
         self.probes = probes
+        self.columns = [SamplingColumn(sim, k, pr) if pr.method == "sampling" else None
+                        for k, pr in enumerate(probes)]
         self.log = CsvLog(Path(folder) / "forces.csv", [f"{p.name}_{c}" for p in probes for c in ("Fx", "Fz")])
 
     def __call__(self, sim) -> None:
         vals = []
-        for pr in self.probes:
-            vals += solid_force(sim, pr.solid)
+        for pr, col in zip(self.probes, self.columns):
+            fx, fz = solid_force(sim, pr.solid) if col is None else col.force(sim)
+            vals += [fx * pr.width, fz * pr.width]
         self.log.row(sim.t, vals, ".4f")
 
     def close(self) -> None:

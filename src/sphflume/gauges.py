@@ -1,7 +1,11 @@
 """Wave gauges and pressure probes, sampled during the run and written as CSV time series.
 
-Pressure probes: p(r) = Σⱼ Vⱼ pⱼ W(|r − rⱼ|, h) / Σⱼ Vⱼ W (Shepard-normalised kernel
-interpolation over the fluid particles); a probe with no fluid within its support reads NaN.
+Pressure probes: first-order consistent kernel interpolation of the particles' pressures
+(``interpolation``: reproduces a linear field exactly even where the support is cut by a wall
+or the free surface, where a Shepard ratio reads the mean of the part it sees). With mDBC
+the sum runs over the boundary particles too (their pressure is the fluid's field extrapolated
+through the wall, ``mdbc``); with DBC over the fluid only. A probe with Σ Vⱼ W < 0.05 (dry)
+reads NaN. Points come from ``pressure_probes`` and from ``face_probes`` (``faces``).
 
 Wave gauges: free-surface elevation at a given x.
 Method: along the vertical through the gauge, the kernel-interpolated fluid fraction
@@ -15,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .case import CaseError
+from .mdbc import WET_MIN
 from .output import CsvLog, read_series
 
 
@@ -67,9 +73,22 @@ class PressureProbes:
     """Pressure probes of a case, writing ``pressure.csv``: t [s], then p [Pa] at each probe."""
 
     def __init__(self, sim, probes, folder: Path):
+        from .faces import face_probe_points
         self.names = [pr.name for pr in probes]
-        self.px = np.array([pr.x for pr in probes], float)
-        self.pz = np.array([pr.z for pr in probes], float)
+        px, pz = [pr.x for pr in probes], [pr.z for pr in probes]
+        for k in range(len(sim.case.face_probes)):
+            names, fx, fz = face_probe_points(sim.case, k)
+            self.names += names
+            px += list(fx)
+            pz += list(fz)
+        (x0, x1), (z0, z1) = sim.case.domain.x, sim.case.domain.z
+        for name, x, z in zip(self.names, px, pz):
+            if not (x0 <= x <= x1 and z0 <= z <= z1):
+                raise CaseError(sim.case.source, "face_probes", f"probe {name} at ({x:.4g}, {z:.4g}) is outside the domain")
+        self.px = np.array(px, float)
+        self.pz = np.array(pz, float)
+        self.with_boundary = sim.mdbc
+        self._out = np.zeros(self.px.size)
         self._w = np.zeros(self.px.size)
         self._wp = np.zeros(self.px.size)
         self._p = np.zeros(sim.particles.n)
@@ -80,11 +99,10 @@ class PressureProbes:
         sim.refresh()
         p, c, g = sim.particles, sim.cells, sim.cells.grid
         sim.loops.pressure_field(sim.params, p.rho, self._p)
-        sim.loops.interpolate(sim.params, self.px, self.pz, p.x, p.z, p.kind, sim.volumes(),
-                              self._p, c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz,
-                              self._w, self._wp)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return np.where(self._w > 0, self._wp / self._w, np.nan)
+        sim.loops.interpolate_linear(sim.params, self.px, self.pz, p.x, p.z, p.kind, sim.volumes(),
+                                     self._p, c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz,
+                                     self.with_boundary, WET_MIN, self._out)
+        return self._out.copy()
 
     def __call__(self, sim) -> None:
         """Sample every probe and append the row (flushed)."""

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from . import eos
+from . import eos, walls
 from .case import Case, CaseError, FluidBox, FluidPolygon, StillWater, Tank
 from .structures import polygons
 
@@ -128,10 +128,10 @@ def _region_points(lat: Lattice, region, case: Case):
             keep &= ~((X > gate.x[0] - 0.5 * lat.dx) & (X < gate.x[1] + 0.5 * lat.dx)
                       & (Z > gate.z[0] - 0.5 * lat.dz) & (Z < gate.z[1] + 0.5 * lat.dz))
         for s in case.solids:
-            # keep water half a spacing clear of the solid surface, as the lattice does at walls
+            # every lattice point outside the solids is water: fluid and boundary particles then
+            # make one unbroken lattice, so a sloping face starts with no gap and no overlap
+            # (a clearance along a staircase face leaves a gap that the first steps slam shut)
             keep &= ~inside_solid(s, X, Z)
-            if not isinstance(s, Tank):
-                keep &= ~(dist_to_solid(s, X, Z) < 0.5 * min(lat.dx, lat.dz) - 1e-9)
         top = region.level
     return I[keep], J[keep], X[keep], Z[keep], top
 
@@ -165,7 +165,8 @@ def build_particles(case: Case, support: float, b: float):
     Returns a dict of arrays: x, z, vx, vz, rho [SI], kind (0 fluid, 1 fixed boundary,
     2 moving boundary), body (the wavemaker or gate a moving particle belongs to, else −1),
     solid (the index in ``case.solids`` of a fixed boundary particle, else −1) and the number
-    of boundary layers used. Mass is ρ0·dx·dz for every particle. Densities follow
+    of boundary layers used, and ghost_x, ghost_z: each boundary particle's offset to its
+    mDBC ghost node [m] (``walls``). Mass is ρ0·dx·dz for every particle. Densities follow
     the hydrostatic pressure below each region's free surface (Tait inverted), so still
     water starts at rest; boundary particles take the hydrostatic density of the water
     column above them (never below ρ0).
@@ -261,17 +262,26 @@ def build_particles(case: Case, support: float, b: float):
     rho_b = np.array([eos.hydrostatic_density(d, rho0, g, b, gamma) for d in depth_b])
 
     n_f, n_b = fx.size, bx.size
+    kind = np.concatenate([np.full(n_f, FLUID, np.int8), np.where(bodies >= 0, MOVING, BOUNDARY).astype(np.int8)])
+    body = np.concatenate([np.full(n_f, -1, np.int16), bodies])
+    x_all, z_all = np.concatenate([fx, bx]), np.concatenate([fz, bz])
+    gox, goz, surface_of = walls.ghost_offsets(case, x_all, z_all, kind, body, inside_solid)
+    # a fixed particle belongs to the solid whose exposed surface it lies behind (where
+    # solids overlap, e.g. a seawall on a beach, the lattice point is shared)
+    solid_all = np.concatenate([np.full(n_f, -1, np.int16), solid_of])
+    solid_all = np.where((kind == BOUNDARY) & (surface_of >= 0), surface_of, solid_all).astype(np.int16)
     return {
-        "x": np.concatenate([fx, bx]),
-        "z": np.concatenate([fz, bz]),
+        "x": x_all,
+        "z": z_all,
         "vx": np.concatenate([np.concatenate(fl_vx), np.zeros(n_b)]),
         "vz": np.concatenate([np.concatenate(fl_vz), np.zeros(n_b)]),
         "rho": np.concatenate([rho_f, rho_b]),
-        "kind": np.concatenate([np.full(n_f, FLUID, np.int8),
-                                np.where(bodies >= 0, MOVING, BOUNDARY).astype(np.int8)]),
-        "body": np.concatenate([np.full(n_f, -1, np.int16), bodies]),
-        "solid": np.concatenate([np.full(n_f, -1, np.int16), solid_of]),
+        "kind": kind,
+        "body": body,
+        "solid": solid_all,
         "layers": layers,
+        "ghost_x": gox,
+        "ghost_z": goz,
     }
 
 

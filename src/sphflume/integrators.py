@@ -8,6 +8,8 @@ DualSPHysics, so a wall never pulls fluid onto it. Fixed ones keep their place; 
 """
 from __future__ import annotations
 
+import math
+
 import numba as nb
 
 OPTS = dict(error_model="numpy", nogil=True, cache=True)
@@ -83,16 +85,23 @@ def _symplectic_correct(f, kind, ax, az, drho, dt, rho0):
 
 
 @nb.njit(parallel=True, **OPTS)
-def move_boards(f, kind, body, disp_x, disp_z, vel_x, vel_z):
-    """Place moving boundary particles at their reference position + disp[body] [m], with
-    velocity vel[body] [m/s] (rigid translation)."""
+def move_boards(f, kind, body, disp_x, disp_z, vel_x, vel_z, theta, omega, hinge_x, hinge_z):
+    """Place moving boundary particles by their body's rigid motion: turned by theta[body]
+    [rad, counter-clockwise] about (hinge_x, hinge_z)[body] from their reference position,
+    then shifted by disp[body] [m]; velocity vel[body] + omega[body] × r [m/s]."""
     for i in nb.prange(kind.size):
         if kind[i] == 2:
             b = body[i]
-            f[X, i] = f[XREF, i] + disp_x[b]
-            f[Z, i] = f[ZREF, i] + disp_z[b]
-            f[VX, i] = vel_x[b]
-            f[VZ, i] = vel_z[b]
+            rx = f[XREF, i] - hinge_x[b]
+            rz = f[ZREF, i] - hinge_z[b]
+            th = theta[b]
+            if th != 0.0:
+                c, s = math.cos(th), math.sin(th)
+                rx, rz = c * rx - s * rz, s * rx + c * rz
+            f[X, i] = hinge_x[b] + rx + disp_x[b]
+            f[Z, i] = hinge_z[b] + rz + disp_z[b]
+            f[VX, i] = vel_x[b] - omega[b] * rz
+            f[VZ, i] = vel_z[b] + omega[b] * rx
 
 
 class Verlet:

@@ -19,7 +19,7 @@ from functools import lru_cache
 import numba as nb
 import numpy as np
 
-from . import diffusion, eos, equations, kernels, viscosity
+from . import diffusion, eos, equations, interpolation, kernels, mdbc, viscosity
 from .neighbours import REACH as R
 
 # fastmath without 'nnan'/'ninf': sums may be reassociated (neighbour order is arbitrary anyway)
@@ -46,6 +46,8 @@ def _jit(fn):
 
 _eos_pressure = _jit(eos.pressure)
 _eos_sound = _jit(eos.sound_speed_at_pressure)
+_mdbc_density = _jit(mdbc.boundary_density)
+_first_order = _jit(interpolation.first_order)
 
 
 @nb.njit(**OPTS)
@@ -230,9 +232,10 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
 
     @nb.njit(parallel=True, **OPTS)
     def interpolate(prm, px, pz, x, z, kind, vol, field, cell_start, gx0, gz0, inv_cell, ncx, ncz,
-                    sum_w, sum_wf):
-        """Kernel sums over fluid particles at points (px, pz) [m]: Σ Vⱼ W (the fluid fraction,
-        1 inside the water) and Σ Vⱼ W fⱼ; their ratio is the Shepard interpolate of f."""
+                    sum_w, sum_wf, with_boundary=False):
+        """Kernel sums over fluid particles (and boundary particles too if ``with_boundary``)
+        at points (px, pz) [m]: Σ Vⱼ W (over fluid: the fluid fraction, 1 inside the water)
+        and Σ Vⱼ W fⱼ; their ratio is the Shepard interpolate of f."""
         for k in nb.prange(px.size):
             ix = min(max(int(math.floor((px[k] - gx0) * inv_cell)), R), ncx - 1 - R)
             iz = min(max(int(math.floor((pz[k] - gz0) * inv_cell)), R), ncz - 1 - R)
@@ -241,7 +244,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
             for rz in range(-R, R + 1):
                 j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
                 for j in range(j0, j1):
-                    if kind[j] != 0:
+                    if kind[j] != 0 and not with_boundary:
                         continue
                     dx = px[k] - x[j]
                     dz = pz[k] - z[j]
@@ -254,6 +257,110 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
             sum_w[k] = sw
             sum_wf[k] = swf
 
+    @nb.njit(parallel=True, **OPTS)
+    def mdbc_pass(prm, x, z, gox, goz, rho, kind, body, theta, pr2, cs, vol, cell_start,
+                  gx0, gz0, inv_cell, ncx, ncz):
+        """mDBC: density of every boundary particle from the fluid at its ghost node
+        (``mdbc.boundary_density``), then its p/ρ², sound speed and volume. A moving
+        particle's ghost offset is turned by its body's angle theta[body] [rad] (flaps)."""
+        h, m = prm.h, prm.mass
+        for i in nb.prange(x.size):
+            if kind[i] == 0:
+                continue
+            ox, oz = gox[i], goz[i]
+            if kind[i] == 2:
+                th = theta[body[i]]
+                if th != 0.0:
+                    c, s = math.cos(th), math.sin(th)
+                    ox, oz = c * ox - s * oz, s * ox + c * oz
+            qx = x[i] + ox
+            qz = z[i] + oz
+            ix = min(max(int(math.floor((qx - gx0) * inv_cell)), R), ncx - 1 - R)
+            iz = min(max(int(math.floor((qz - gz0) * inv_cell)), R), ncz - 1 - R)
+            a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
+            r0 = r1 = r2 = 0.0
+            for rz in range(-R, R + 1):
+                j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
+                for j in range(j0, j1):
+                    if kind[j] != 0:
+                        continue
+                    dx = x[j] - qx
+                    dz = z[j] - qz
+                    rr = dx * dx + dz * dz
+                    if rr >= prm.r2max:
+                        continue
+                    r = math.sqrt(rr)
+                    w = kw(r, h)
+                    fw = kf(r, h)
+                    v = vol[j]
+                    wxg = -dx * fw  # ∇_g W(x_g − x_j)
+                    wzg = -dz * fw
+                    a00 += v * w
+                    a01 += v * dx * w
+                    a02 += v * dz * w
+                    a10 += v * wxg
+                    a11 += v * dx * wxg
+                    a12 += v * dz * wxg
+                    a20 += v * wzg
+                    a21 += v * dx * wzg
+                    a22 += v * dz * wzg
+                    r0 += m * w
+                    r1 += m * wxg
+                    r2 += m * wzg
+            rb = _mdbc_density(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, -ox, -oz, prm.rho0)
+            rho[i] = rb
+            p = _eos_pressure(rb, prm.rho0, prm.b, prm.gamma)
+            pr2[i] = p / (rb * rb)
+            cs[i] = _eos_sound(p, rb, prm.rho0, prm.c0, prm.b)
+            vol[i] = m / rb
+
+    @nb.njit(parallel=True, **OPTS)
+    def interpolate_linear(prm, px, pz, x, z, kind, vol, field, cell_start, gx0, gz0, inv_cell, ncx, ncz,
+                           with_boundary, wet_min, out):
+        """First-order consistent interpolate of ``field`` at points (px, pz) [m]
+        (``interpolation.first_order``) over the fluid particles (and the boundary particles if
+        ``with_boundary``); NaN where Σ Vⱼ W < wet_min (no water there)."""
+        h = prm.h
+        for k in nb.prange(px.size):
+            qx, qz = px[k], pz[k]
+            ix = min(max(int(math.floor((qx - gx0) * inv_cell)), R), ncx - 1 - R)
+            iz = min(max(int(math.floor((qz - gz0) * inv_cell)), R), ncz - 1 - R)
+            a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
+            r0 = r1 = r2 = 0.0
+            for rz in range(-R, R + 1):
+                j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
+                for j in range(j0, j1):
+                    if kind[j] != 0 and not with_boundary:
+                        continue
+                    dx = x[j] - qx
+                    dz = z[j] - qz
+                    rr = dx * dx + dz * dz
+                    if rr >= prm.r2max:
+                        continue
+                    r = math.sqrt(rr)
+                    v = vol[j]
+                    w = kw(r, h) * v
+                    fw = kf(r, h) * v
+                    wxg = -dx * fw
+                    wzg = -dz * fw
+                    a00 += w
+                    a01 += dx * w
+                    a02 += dz * w
+                    a10 += wxg
+                    a11 += dx * wxg
+                    a12 += dz * wxg
+                    a20 += wzg
+                    a21 += dx * wzg
+                    a22 += dz * wzg
+                    fj = field[j]
+                    r0 += fj * w
+                    r1 += fj * wxg
+                    r2 += fj * wzg
+            if a00 < wet_min:
+                out[k] = np.nan
+            else:
+                out[k] = _first_order(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, 0.0, 0.0)
+
     class Loops:
         pass
 
@@ -262,6 +369,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
     loops.interpolate = interpolate
     loops.pressure_field = pressure_field
     loops.sps_pass = sps_pass
+    loops.mdbc_pass = mdbc_pass
+    loops.interpolate_linear = interpolate_linear
     loops.uses_sps = use_sps
     loops.support = kmod.SUPPORT
     return loops

@@ -20,6 +20,8 @@ from .case import Case, CaseError
 from .neighbours import CellList, Grid, gather
 from .forces import ForceLog
 from .gauges import PressureProbes, WaveGauges
+from .overtopping import OvertoppingLog
+from .profiles import VelocityProfiles
 from .output import BoardLog, VtkWriter, read_pvd, read_vtu, write_json
 from .particles import ParticleSet
 from .watch import Unstable, Watch
@@ -84,9 +86,13 @@ class Simulation:
         self.layers = built["layers"]
         dtype = np.float32 if sch.precision == "float32" else np.float64
         self.integrator = integrators.get(sch)
+        self.mdbc = sch.boundary == "mdbc"
+        ghost_rows = ("ghost_x", "ghost_z") if self.mdbc else ()
         self.particles = ParticleSet(built["x"], built["z"], built["vx"], built["vz"], built["rho"],
                                      built["kind"], built["body"], built["solid"], dtype,
-                                     self.integrator.extra_fields)
+                                     self.integrator.extra_fields + ghost_rows)
+        for name in ghost_rows:  # offsets to the ghost nodes travel with their particles
+            self.particles.row(name)[:] = built[name]
         laws = []
         for k, spec in enumerate([*case.wavemakers, *case.gates]):
             try:
@@ -94,9 +100,11 @@ class Simulation:
             except wavemakers.MotionFileError as err:
                 raise CaseError(case.source, f"wavemakers[{k}].file", str(err)) from None
         self.boards = [law for law, _ in laws]
-        self._board_axis = np.array([axis == "z" for _, axis in laws], bool)
+        self._board_axis = [axis for _, axis in laws]
         nb_ = max(1, len(self.boards))
-        self._board_motion = np.zeros((4, nb_))  # disp_x, disp_z, vel_x, vel_z
+        # rows: disp_x, disp_z, vel_x, vel_z, theta, omega, hinge_x, hinge_z (rigid motions)
+        self._board_motion = np.zeros((8, nb_))
+        self._board_theta = np.zeros(nb_)  # flap angles [rad] (turns the mDBC ghost offsets)
         self.integrator.init_state(self.particles)
         h = res.h
         self.params = loops.Params(
@@ -140,6 +148,16 @@ class Simulation:
             gather(getattr(r, name), perm, buf)
             getattr(r, name)[:] = buf
         loops.state_pass(self.params, self.particles.rho, self._pr2, self._cs, self._vol)
+        self._wall_density()
+
+    def _wall_density(self) -> None:
+        """mDBC: boundary densities (and their p/ρ², c, V) from the fluid at the ghost nodes."""
+        if not self.mdbc:
+            return
+        p, c, g = self.particles, self.cells, self.cells.grid
+        self.loops.mdbc_pass(self.params, p.x, p.z, p.row("ghost_x"), p.row("ghost_z"), p.rho, p.kind,
+                             p.body, self._board_theta, self._pr2, self._cs, self._vol, c.cell_start,
+                             g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz)
 
     def _sort(self) -> np.ndarray:
         p, c = self.particles, self.cells
@@ -157,6 +175,7 @@ class Simulation:
         p, c, prm, r = self.particles, self.cells, self.params, self.rates
         self._sort()  # the rates are about to be recomputed: no need to carry them along
         loops.state_pass(prm, p.rho, self._pr2, self._cs, self._vol)
+        self._wall_density()
         keys = self._keys_sorted
         txx, txz, tzz = self._tau
         if self.loops.uses_sps:
@@ -174,12 +193,18 @@ class Simulation:
             return
         m = self._board_motion
         for k, law in enumerate(self.boards):
-            axis = 1 if self._board_axis[k] else 0  # row offset: x or z
             m[:, k] = 0.0
-            m[axis, k] = law.displacement(t)
-            m[2 + axis, k] = law.velocity(t)
+            if self._board_axis[k] == "flap":
+                m[4, k] = law.angle(t)
+                m[5, k] = law.angular_velocity(t)
+                m[6, k], m[7, k] = law.hinge
+            else:
+                axis = 1 if self._board_axis[k] == "z" else 0  # row offset: x or z
+                m[axis, k] = law.displacement(t)
+                m[2 + axis, k] = law.velocity(t)
+        self._board_theta[:] = m[4]
         p = self.particles
-        integrators.move_boards(p.f, p.kind, p.body, m[0], m[1], m[2], m[3])
+        integrators.move_boards(p.f, p.kind, p.body, *m)
 
     def time_step(self) -> float:
         """Δt from the last evaluation (eq 3-23) [s]."""
@@ -217,13 +242,20 @@ class Simulation:
             self.add_callback(lambda s: writer.write(s.t, s.particles, s.params), self.case.time.output_interval)
         gauges = WaveGauges(self, self.case.gauges, self.out_dir) if self.case.gauges else None
         if gauges:
-            self.add_callback(gauges, self.case.gauge_interval)
-        probes = PressureProbes(self, self.case.pressure_probes, self.out_dir) if self.case.pressure_probes else None
+            self.add_callback(gauges, self.case.interval("gauges"))
+        c = self.case
+        probes = PressureProbes(self, c.pressure_probes, self.out_dir) if c.pressure_probes or c.face_probes else None
         if probes:
-            self.add_callback(probes, self.case.gauge_interval)
-        forces = ForceLog(self.case.forces, self.out_dir) if self.case.forces else None
+            self.add_callback(probes, c.interval("pressure"))
+        forces = ForceLog(self, c.forces, self.out_dir) if c.forces else None
         if forces:
-            self.add_callback(forces, self.case.gauge_interval)
+            self.add_callback(forces, c.interval("force"))
+        profiles = VelocityProfiles(self, c.velocity_profiles, self.out_dir) if c.velocity_profiles else None
+        if profiles:
+            self.add_callback(profiles, c.interval("velocity"))
+        overtop = OvertoppingLog(self, c.overtopping, self.out_dir) if c.overtopping else None
+        if overtop:
+            self.add_callback(overtop, c.interval("overtopping"))
         boards = BoardLog(self.boards, self.out_dir) if self.boards else None
         if boards:
             self.add_callback(boards, min(0.01, self.case.time.output_interval))
@@ -259,7 +291,7 @@ class Simulation:
             if bar is not None:
                 bar.update(min(self.t, self.end_time), rate="")
         wall = time.perf_counter() - wall0
-        for log in (gauges, probes, forces, boards):
+        for log in (gauges, probes, forces, boards, profiles, overtop):
             if log:
                 log.close()
         if status == "completed" and writer and writer.frames[-1][0] < self.t - 1e-12 and \

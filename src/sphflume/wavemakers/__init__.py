@@ -2,9 +2,12 @@
 
 A law offers ``displacement(t)`` [m] from the board's rest position and ``velocity(t)`` [m/s]
 along its axis (pistons along x, gates along z), plus a ``describe()`` dict for the run record.
+A flap (axis "flap") also offers ``angle(t)`` and ``angular_velocity(t)`` (counter-clockwise,
+rad and rad/s) about its ``hinge``.
 """
 from pathlib import Path
 
+from .flap import Flap
 from .from_file import FileMotion, MotionFileError
 from .gate import Gate
 from .goring import GoringPiston
@@ -19,10 +22,15 @@ def from_case(spec, g: float, case_source: str = ""):
     if kind == "regular_piston":
         return RegularPiston(H=spec.wave_height, T=spec.period, h=spec.depth, g=g, t_start=spec.start,
                              ramp=spec.ramp if spec.ramp is not None else 2.0 * spec.period), "x"
-    if kind == "file_piston":
+    if kind in ("file_piston", "file_flap"):
         base = Path(case_source).parent if Path(case_source).is_file() else Path.cwd()
-        return FileMotion.from_file(base / spec.file), "x"
+        motion = FileMotion.from_file(base / spec.file)
+        if kind == "file_flap":
+            hz = spec.z[0] if spec.hinge_z is None else spec.hinge_z
+            rz = spec.z[1] if spec.reference_z is None else spec.reference_z
+            return Flap(motion, hinge=(spec.x, hz), arm=rz - hz), "flap"
+        return motion, "x"
     return Gate(open_at=spec.open_at, speed=spec.lift_speed), "z"
 
 
-__all__ = ["GoringPiston", "RegularPiston", "FileMotion", "MotionFileError", "Gate", "from_case"]
+__all__ = ["Flap", "GoringPiston", "RegularPiston", "FileMotion", "MotionFileError", "Gate", "from_case"]

@@ -1,0 +1,27 @@
+"""Modified dynamic boundary condition (mDBC; English, Domínguez, Vacondio, Crespo, Stansby,
+Lind, Chiapponi & Gómez-Gesteira 2021, Comp. Part. Mech. 9:1–15).
+
+A boundary particle b no longer integrates continuity: its density is the fluid density at its
+ghost node g (its mirror image through the wall, ``walls``), interpolated there with
+first-order consistency (``interpolation``) and extrapolated back along g → b with the
+interpolated gradient:
+
+    ρ_b = ρ_g + (x_b − x_g)·∇ρ_g                                   (English et al. eq 13)
+
+so the wall carries the fluid's own pressure field (hydrostatic: linear, hence exact),
+instead of DBC's continuity-driven density, which leaves a gap of about h and low pressure in
+the first fluid layer (thesis fig 5-7).
+"""
+from .interpolation import first_order
+
+#: Kernel sum Σ VⱼWⱼ at the ghost below which the wall is dry there: the particle takes ρ0.
+WET_MIN = 0.05
+
+
+def boundary_density(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, obx, obz, rho0):
+    """ρ_b [kg/m³] from the sums of ``interpolation`` at the ghost node, with fⱼ = ρⱼ (so the
+    right-hand side is Σ mⱼWⱼ, Σ mⱼ∇Wⱼ), and (obx, obz) = x_b − x_g [m]; never below ρ0 (a
+    wall does not pull the fluid, as DBC's clamp)."""
+    if a00 < WET_MIN:
+        return rho0
+    return max(first_order(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, obx, obz), rho0)

@@ -1,0 +1,146 @@
+"""Wall surfaces and the ghost nodes of the modified DBC (English et al. 2021).
+
+Every boundary particle gets a ghost node: its mirror image through the nearest point of the
+wall surface that faces the fluid, xg = xb + 2 (xw − xb). The surface is the union of the
+solids' edges, less the parts buried in another solid (a seawall's base on the tank bed, the
+bed under a beach): an edge point counts only if a point just off it, on the fluid side, lies
+in no solid. Corners are mirrored through the corner point (the nearest point of both edges).
+
+Fixed particles see the fixed solids' surfaces; a wavemaker board's particles see its face; a
+gate's particles see the gate's box. The offsets xg − xb [m] are returned once, at build time:
+a board or gate carries its ghost nodes with it (rotated with a flap).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .case import Tank
+from .structures import polygons
+
+EPS = 1e-6  # [m] probe distance off a surface for the buried test
+
+
+def _tank_segments(t: Tank, reach: float = 0.0):
+    """(a, b, n) segments of a tank's walls, n the unit normal into the tank; a wall whose
+    neighbour is absent runs on by ``reach`` [m] (as far as its particle band)."""
+    (x0, x1), (z0, z1) = t.x, t.z
+    w = set(t.walls)
+    big = reach
+    # a wall whose neighbour wall is absent runs on (the particle band does too)
+    xa = x0 if "left" in w else x0 - big
+    xb = x1 if "right" in w else x1 + big
+    za = z0 if "bottom" in w else z0 - big
+    zb = z1 if "top" in w else z1 + big
+    segs = []
+    if "left" in w:
+        segs.append(((x0, za), (x0, zb), (1.0, 0.0)))
+    if "right" in w:
+        segs.append(((x1, za), (x1, zb), (-1.0, 0.0)))
+    if "bottom" in w:
+        segs.append(((xa, z0), (xb, z0), (0.0, 1.0)))
+    if "top" in w:
+        segs.append(((xa, z1), (xb, z1), (0.0, -1.0)))
+    return segs
+
+
+def _polygon_segments(poly):
+    """(a, b, n) edges of a counter-clockwise polygon, n the outward unit normal."""
+    p = [tuple(map(float, v)) for v in poly]
+    segs = []
+    for a, b in zip(p, p[1:] + p[:1]):
+        ex, ez = b[0] - a[0], b[1] - a[1]
+        L = np.hypot(ex, ez)
+        if L > 0:
+            segs.append((a, b, (ez / L, -ex / L)))
+    return segs
+
+
+def solid_segments(solid, reach: float = 0.0):
+    """Surface segments (a, b, n) of one solid, n pointing out of the solid."""
+    if isinstance(solid, Tank):
+        return _tank_segments(solid, reach)
+    out = []
+    for poly in polygons(solid):
+        out += _polygon_segments(poly)
+    return out
+
+
+def _exposed_pieces(segs, buried, step):
+    """Split segments (a, b, n, owner) into their exposed pieces, sampling each every ``step``
+    [m]: a piece is kept where a point just off it on the normal's side lies in no solid."""
+    out = []
+    for (ax_, az_), (bx_, bz_), (nx, nz), owner in segs:
+        L = float(np.hypot(bx_ - ax_, bz_ - az_))
+        n = max(2, int(np.ceil(L / step)) + 1)
+        t = np.linspace(0.0, 1.0, n)
+        px, pz = ax_ + t * (bx_ - ax_), az_ + t * (bz_ - az_)
+        ok = ~buried(px + EPS * nx, pz + EPS * nz)
+        edges = np.flatnonzero(np.diff(np.concatenate([[False], ok, [False]]).astype(np.int8)))
+        for i, j in zip(edges[::2], edges[1::2] - 1):  # runs of exposed samples [i, j]
+            if j > i:
+                out.append(((px[i], pz[i]), (px[j], pz[j]), owner))
+    return out
+
+
+def _nearest_exposed(x, z, pieces):
+    """Nearest point (wx, wz) of the exposed pieces to each point (NaN where there is none)
+    and the owner of that piece (−1 where none)."""
+    best = np.full(x.shape, np.inf)
+    wx = np.full(x.shape, np.nan)
+    wz = np.full(x.shape, np.nan)
+    own = np.full(x.shape, -1, np.int64)
+    for (ax_, az_), (bx_, bz_), owner in pieces:
+        ex, ez = bx_ - ax_, bz_ - az_
+        L2 = ex * ex + ez * ez
+        t = np.clip(((x - ax_) * ex + (z - az_) * ez) / L2, 0.0, 1.0)
+        px, pz = ax_ + t * ex, az_ + t * ez
+        d = np.hypot(x - px, z - pz)
+        ok = d < best
+        best = np.where(ok, d, best)
+        wx = np.where(ok, px, wx)
+        wz = np.where(ok, pz, wz)
+        own = np.where(ok, owner, own)
+    return wx, wz, own
+
+
+def ghost_offsets(case, x, z, kind, body, inside_solid):
+    """Offsets xg − xb, zg − zb [m] of every particle's ghost node (0 for fluid particles and
+    for a boundary particle that has no exposed surface near it), and for fixed particles the
+    solid whose exposed surface is nearest (−1 for the rest): the structure a particle stands
+    for, whose force it carries, where solids meet or overlap.
+
+    ``inside_solid(solid, x, z)`` is the geometry's point predicate; ``body`` numbers the
+    wavemakers first, then the gates.
+    """
+    step = 0.1 * min(case.resolution.dx, case.resolution.spacing_z)  # exposure found to dx/10
+    ox = np.zeros(x.size)
+    oz = np.zeros(x.size)
+    surface_of = np.full(x.size, -1, np.int64)
+    fixed = list(case.solids)
+
+    def buried(px, pz):
+        out = np.zeros(px.shape, bool)
+        for s in fixed:
+            out |= inside_solid(s, px, pz)
+        return out
+
+    def never(px, pz):
+        return np.zeros(px.shape, bool)
+
+    reach = 10.0 * max(case.resolution.dx, case.resolution.spacing_z)  # beyond any particle band
+    groups = [(kind == 1, [(*sg, k) for k, s in enumerate(fixed) for sg in solid_segments(s, reach)], buried)]
+    nwm = len(case.wavemakers)
+    for k, wm in enumerate(case.wavemakers):
+        groups.append((body == k, [((wm.x, wm.z[0]), (wm.x, wm.z[1]), (1.0, 0.0), -1)], never))
+    for g_k, gate in enumerate(case.gates):
+        box = [(gate.x[0], gate.z[0]), (gate.x[1], gate.z[0]), (gate.x[1], gate.z[1]), (gate.x[0], gate.z[1])]
+        groups.append((body == nwm + g_k, [(*sg, -1) for sg in _polygon_segments(box)], buried))
+    for sel, segs, bur in groups:
+        if not sel.any() or not segs:
+            continue
+        wx, wz, own = _nearest_exposed(x[sel], z[sel], _exposed_pieces(segs, bur, step))
+        gx = np.where(np.isfinite(wx), 2.0 * (wx - x[sel]), 0.0)
+        gz = np.where(np.isfinite(wz), 2.0 * (wz - z[sel]), 0.0)
+        ox[sel], oz[sel] = gx, gz
+        surface_of[sel] = own
+    return ox, oz, surface_of

@@ -1,0 +1,173 @@
+"""Accurate wall boundary (mDBC), pressure on sloping faces and the two force methods, against
+hydrostatics on the Hsiao & Lin seawall (issue 3: the thesis' fig 6-20 check, which it passed
+with an 11 % mean error)."""
+import math
+
+import numpy as np
+import pytest
+
+import sphflume
+from conftest import make_case
+from sphflume.case import CaseError, case_from_dict
+from sphflume.forces import read_forces
+from sphflume.gauges import read_gauges
+from sphflume.loops import pressure_field
+
+RHO_G = 1000.0 * 9.81
+SEAWALL = dict(type="seawall", toe=[13.6, 0.18], front_slope=0.30 / 0.076, crest_z=0.256,
+               crest_width=0.048, back_slope=0.097 / 0.054, back_z=0.202)
+# pressure points on the front face (../shared/data/hsiao_lin_2010/GEOMETRY.txt) below SWL 0.24 m
+FACE_X = [13.63, 13.67, 13.70, 13.73, 13.77, 13.80]
+
+
+def _seawall_case(boundary, dx=0.005, end=0.6, **extra):
+    raw = dict(name="seawall_still", domain=dict(x=[12.95, 14.35], z=[0.1, 0.45]),
+               resolution=dict(dx=dx, coef_dx=1.4142136), eos=dict(coef_sound=20.0, depth=0.09),
+               scheme=dict(boundary=boundary), time=dict(end=end, output_interval=end),
+               fluid_regions=[dict(type="still_water", level=0.24, x=[12.95, 13.9])],  # seaward side only
+               solids=[SEAWALL, dict(type="beach", points=[[13.0, 0.15], [14.3, 0.215]], base_z=0.1),
+                       dict(type="tank", x=[13.0, 14.3], z=[0.1, 0.45], walls=["left", "right"])],
+               face_probes=[dict(name="p", solid=0, face="front", x=FACE_X)],
+               forces=[dict(name="direct", solid=0),
+                       dict(name="sampling", solid=0, method="sampling", face="front"),
+                       dict(name="plain", solid=0, method="sampling", face="front", offset=1.5 * dx,
+                            box=[2 * dx, dx], extrapolate=False)],
+               gauge_interval=0.02)
+    raw.update(extra)
+    return case_from_dict(raw, "<test>")
+
+
+def test_ghost_nodes_mirror_through_the_exposed_surface():
+    case = _seawall_case("mdbc")
+    sim = sphflume.Simulation(case, write_vtk=False, progress=False)
+    p = sim.particles
+    gx, gz = p.row("ghost_x"), p.row("ghost_z")
+    dx = 0.005
+    # behind the tank's left wall (x = 13.0), above the beach: mirrored straight across
+    left = (p.kind == 1) & (np.abs(p.x - (13.0 - 0.5 * dx)) < 1e-9) & (p.z > 0.2)
+    assert left.sum() > 10
+    np.testing.assert_allclose(gx[left], dx, atol=1e-9)
+    np.testing.assert_allclose(gz[left], 0.0, atol=1e-9)
+    # under the 1:4 front face: along its normal (−sin φ, cos φ), twice the distance to it
+    phi = math.atan(0.076 / 0.30)
+    face = (p.kind == 1) & (p.x > 13.65) & (p.x < 13.8) & (p.z > 0.18 + (p.x - 13.6) * 0.076 / 0.3 - 0.004)
+    assert face.sum() > 10
+    dist = ((p.x[face] - 13.6) * -math.sin(phi) + (p.z[face] - 0.18) * math.cos(phi))  # < 0: inside
+    np.testing.assert_allclose(gx[face], 2 * -dist * -math.sin(phi), atol=1e-4 * dx + 0.1 * dx)
+    np.testing.assert_allclose(gz[face], 2 * -dist * math.cos(phi), atol=0.1 * dx)
+    # every boundary particle within the kernel support of the water has a ghost in the water
+    # (the corner of the tank wall and the beach, where both surfaces are partly buried, included)
+    fl = p.kind == 0
+    near = (p.kind != 0) & (np.min(np.hypot(p.x[:, None] - p.x[fl][None, ::7], p.z[:, None] - p.z[fl][None, ::7]),
+                                   axis=1) < sim.params.h)
+    assert (np.hypot(gx[near], gz[near]) > 0).all()
+
+
+def test_mdbc_wall_density_is_the_fluid_field_extrapolated():
+    # the initial state is hydrostatic (linear in z): mDBC must extend it through the walls
+    # exactly where the ghost has water around it (first-order consistency); 0.5 % allows the
+    # lattice's kernel moment and the Tait curvature over 3 layers
+    case = _seawall_case("mdbc")
+    sim = sphflume.Simulation(case, write_vtk=False, progress=False)
+    sim.evaluate()
+    p = sim.particles
+    pr = np.empty(p.n)
+    pressure_field(sim.params, p.rho, pr)
+    gx, gz = p.row("ghost_x"), p.row("ghost_z")
+    fl = p.kind == 0
+    # boundary particles within h of the water whose ghost lies well under the surface
+    d = np.min(np.hypot(p.x[:, None] - p.x[fl][None, ::3], p.z[:, None] - p.z[fl][None, ::3]), axis=1)
+    wet = (p.kind != 0) & (d < sim.params.h) & (p.z + gz < 0.225) & (p.x > 13.0)
+    assert wet.sum() > 100
+    hyd = RHO_G * (0.24 - p.z[wet])
+    assert np.max(np.abs(pr[wet] - hyd)) < 0.005 * RHO_G * 0.09
+
+
+@pytest.fixture(scope="module")
+def seawall_runs(tmp_path_factory):
+    out = {}
+    for bc in ("mdbc", "dbc"):
+        d = tmp_path_factory.mktemp(bc)
+        sim = sphflume.Simulation(_seawall_case(bc), out_dir=d, write_vtk=False, progress=False)
+        sim.run()
+        _, a = read_gauges(d / "pressure.csv")
+        _, f = read_forces(d / "forces.csv")
+        out[bc] = (a[a[:, 0] >= 0.3].mean(axis=0)[1:], f[f[:, 0] >= 0.3].mean(axis=0)[1:])
+    return out
+
+
+def _hydrostatic_face():
+    z = 0.18 + (np.array(FACE_X) - 13.6) * 0.076 / 0.30
+    d = 0.06
+    phi = math.atan(0.076 / 0.30)
+    Fn = RHO_G * d * d / (2 * math.sin(phi))  # ∫ρg(0.24 − z) ds over the wet face [N/m]
+    return RHO_G * (0.24 - z), Fn * math.sin(phi), -Fn * math.cos(phi), phi
+
+
+@pytest.mark.parametrize("bc", ["mdbc", "dbc"])
+def test_still_water_pressure_on_the_seawall_face(seawall_runs, bc):
+    # time-mean over t = 0.3…0.6 s, dx = 5 mm, probes on the face itself (offset 0), depths
+    # 52 … 9 mm. Measured mDBC +1.0…+1.5 %, DBC +0.9…+5.5 % (the shallowest, 9 mm < 2h under
+    # the surface). The +1 % is the symmetric pressure gradient's lattice bias also seen in the
+    # hydrostatic tank; mDBC: within 2 % at every probe. DBC: 2 % where d ≥ 2h, 6 % above.
+    p, _ = seawall_runs[bc]
+    exact = _hydrostatic_face()[0]
+    err = p / exact - 1
+    if bc == "mdbc":
+        assert np.all(np.abs(err) < 0.02), err
+    else:
+        assert np.all(np.abs(err[:5]) < 0.02) and abs(err[5]) < 0.06, err
+
+
+@pytest.mark.parametrize("bc", ["mdbc", "dbc"])
+def test_still_water_force_on_the_seawall_both_methods(seawall_runs, bc):
+    _, f = seawall_runs[bc]
+    _, Fx, Fz, phi = _hydrostatic_face()
+    F = math.hypot(Fx, Fz)
+    direct, sampling, plain = f[0:2], f[2:4], f[4:6]
+    # sampling volumes (offset dx, 2dx × 2dz boxes, extrapolated to the face): measured
+    # −0.2 % (mDBC), +0.1 % (DBC) in both components: within 2 %
+    assert abs(sampling[0] / Fx - 1) < 0.02 and abs(sampling[1] / Fz - 1) < 0.02, sampling
+    # direct sum over the seawall's boundary particles: resultant and vertical within 2 %
+    # (measured +0.5 %, +0.2 %). The horizontal part is a quarter of the resultant on a 1:4 face
+    # and picks up the toe corner, where beach and seawall particles share the load: measured
+    # +4.4 % (0.8 N/m, 1.1 % of the resultant); allowed 6 %.
+    assert abs(math.hypot(*direct) / F - 1) < 0.02 and abs(direct[1] / Fz - 1) < 0.02, direct
+    assert abs(direct[0] / Fx - 1) < 0.06, direct
+    # the thesis' plain method (box centred 1.5 dx off the face, no extrapolation) reads the
+    # pressure 1.5 dx into the water: lower by ρ g cos φ·q over the wet face length, ≈ −23 %
+    # here (measured −21 %), which is why the thesis had to tune its sampling distance
+    q = 1.5 * 0.005
+    predicted = 1 - RHO_G * math.cos(phi) * q * (0.06 / math.sin(phi)) / F
+    assert abs(math.hypot(*plain) / F - predicted) < 0.04, (math.hypot(*plain) / F, predicted)
+
+
+def test_face_errors_name_the_key():
+    with pytest.raises(CaseError, match=r"face_probes\[0\]\.face: solids\[0\] \(seawall\) has no face 'frnt' "
+                                        r"\(its faces: front, crest, back\)"):
+        sphflume.Simulation(_seawall_case("mdbc", face_probes=[dict(name="p", solid=0, face="frnt", count=3)]),
+                            write_vtk=False, progress=False).run()
+    with pytest.raises(CaseError, match=r"face_probes\[0\]\.x: 13.95 is not on face 'front'"):
+        sphflume.Simulation(_seawall_case("mdbc", face_probes=[dict(name="p", solid=0, face="front", x=[13.95])]),
+                            write_vtk=False, progress=False).run()
+    with pytest.raises(CaseError, match=r"forces\[0\]: method = 'sampling' needs face"):
+        _seawall_case("mdbc", forces=[dict(name="f", solid=0, method="sampling")])
+    with pytest.raises(CaseError, match=r"forces\[0\].face: solids\[1\] \(beach\) has no face 'front'"):
+        sphflume.Simulation(_seawall_case("mdbc", forces=[dict(name="f", solid=1, method="sampling", face="front")]),
+                            write_vtk=False, progress=False).run()
+
+
+def test_mdbc_vertical_wall_force_and_weight(tmp_out):
+    # the issue-2 wall test with mDBC (dx = 0.02): ½ρgd² within 2 %, weight within 1 %
+    # (measured 1.001 and 0.994: the bed particles under the wall's foot stand for its corner)
+    d = 0.5
+    case = make_case(eos=dict(coef_sound=20.0), time=dict(end=1.0, output_interval=1.0), scheme=dict(boundary="mdbc"),
+                     fluid_regions=[dict(type="box", x=[0.0, 0.8], z=[0.0, d])],
+                     solids=[dict(type="wall", x=[0.8, 0.9], z=[0.0, 0.7]), dict(type="tank", x=[0.0, 1.0], z=[0.0, 0.8])],
+                     forces=[dict(name="wall", solid=0), dict(name="tank", solid=1)], gauge_interval=0.02)
+    sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
+    sim.run()
+    _, a = read_forces(tmp_out / "forces.csv")
+    m = a[a[:, 0] >= 0.4].mean(axis=0)
+    assert abs(m[1] / (0.5 * RHO_G * d * d) - 1) < 0.02
+    assert abs(-(m[2] + m[4]) / (sim.fluid_mass() * 9.81) - 1) < 0.01
