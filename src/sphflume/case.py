@@ -116,6 +116,8 @@ class Scheme(_Strict):
     boundary: Literal["dbc", "mdbc"] = Field("dbc", description="dbc: boundary particles integrate "
                                              "continuity (Crespo et al. 2007); mdbc: their density is "
                                              "extrapolated from a ghost node in the fluid (English et al. 2021)")
+    wall_velocity: Literal["wall", "free_slip", "no_slip"] = Field(
+        "free_slip", description="mDBC: the velocity fixed walls show the fluid (mdbc.SLIP_MODES)")
     precision: Literal["float64", "float32"] = "float64"
 
     @model_validator(mode="after")

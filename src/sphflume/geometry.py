@@ -265,7 +265,8 @@ def build_particles(case: Case, support: float, b: float):
     kind = np.concatenate([np.full(n_f, FLUID, np.int8), np.where(bodies >= 0, MOVING, BOUNDARY).astype(np.int8)])
     body = np.concatenate([np.full(n_f, -1, np.int16), bodies])
     x_all, z_all = np.concatenate([fx, bx]), np.concatenate([fz, bz])
-    gox, goz, surface_of = walls.ghost_offsets(case, x_all, z_all, kind, body, inside_solid)
+    gox, goz, surface_of = walls.ghost_offsets(case, x_all, z_all, kind, body, inside_solid,
+                                               reach=support * case.resolution.h)
     # a fixed particle belongs to the solid whose exposed surface it lies behind (where
     # solids overlap, e.g. a seawall on a beach, the lattice point is shared)
     solid_all = np.concatenate([np.full(n_f, -1, np.int16), solid_of])

@@ -48,6 +48,7 @@ _eos_pressure = _jit(eos.pressure)
 _eos_sound = _jit(eos.sound_speed_at_pressure)
 _mdbc_density = _jit(mdbc.boundary_density)
 _first_order = _jit(interpolation.first_order)
+_mdbc_velocity = _jit(mdbc.wall_velocity)
 
 
 @nb.njit(**OPTS)
@@ -258,16 +259,24 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
             sum_wf[k] = swf
 
     @nb.njit(parallel=True, **OPTS)
-    def mdbc_pass(prm, x, z, gox, goz, rho, kind, body, theta, pr2, cs, vol, cell_start,
-                  gx0, gz0, inv_cell, ncx, ncz):
+    def mdbc_pass(prm, x, z, vx, vz, gox, goz, rho, kind, body, theta, pr2, cs, vol, cell_start,
+                  gx0, gz0, inv_cell, ncx, ncz, slip):
         """mDBC: density of every boundary particle from the fluid at its ghost node
         (``mdbc.boundary_density``), then its p/ρ², sound speed and volume. A moving
-        particle's ghost offset is turned by its body's angle theta[body] [rad] (flaps)."""
+        particle's ghost offset is turned by its body's angle theta[body] [rad] (flaps).
+        Fixed particles also get the velocity ``mdbc.wall_velocity`` (slip mode ``slip``)
+        makes from the fluid's Shepard velocity at the ghost."""
         h, m = prm.h, prm.mass
         for i in nb.prange(x.size):
             if kind[i] == 0:
                 continue
             ox, oz = gox[i], goz[i]
+            if ox == 0.0 and oz == 0.0:  # interior particle: never meets the fluid
+                rho[i] = prm.rho0
+                pr2[i] = 0.0
+                cs[i] = prm.c0
+                vol[i] = m / prm.rho0
+                continue
             if kind[i] == 2:
                 th = theta[body[i]]
                 if th != 0.0:
@@ -279,6 +288,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
             iz = min(max(int(math.floor((qz - gz0) * inv_cell)), R), ncz - 1 - R)
             a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
             r0 = r1 = r2 = 0.0
+            su = sw = 0.0
             for rz in range(-R, R + 1):
                 j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
                 for j in range(j0, j1):
@@ -293,6 +303,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                     w = kw(r, h)
                     fw = kf(r, h)
                     v = vol[j]
+                    su += v * w * vx[j]
+                    sw += v * w * vz[j]
                     wxg = -dx * fw  # ∇_g W(x_g − x_j)
                     wzg = -dz * fw
                     a00 += v * w
@@ -308,6 +320,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                     r1 += m * wxg
                     r2 += m * wzg
             rb = _mdbc_density(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, -ox, -oz, prm.rho0)
+            if kind[i] == 1 and slip != 0:
+                vx[i], vz[i] = _mdbc_velocity(slip, su, sw, a00, ox, oz)
             rho[i] = rb
             p = _eos_pressure(rb, prm.rho0, prm.b, prm.gamma)
             pr2[i] = p / (rb * rb)

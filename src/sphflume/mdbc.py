@@ -14,6 +14,13 @@ the first fluid layer (thesis fig 5-7).
 """
 from .interpolation import first_order
 
+#: Slip modes: the velocity a fixed boundary particle shows the fluid (viscous and continuity
+#: terms). WALL: the wall's own, zero (English et al. 2021). FREE_SLIP: the fluid velocity at
+#: the ghost mirrored in the wall, normal part reversed, tangential kept — no penetration and
+#: no wall shear. NO_SLIP: the ghost's velocity reversed (English et al. 2022).
+WALL, FREE_SLIP, NO_SLIP = 0, 1, 2
+SLIP_MODES = {"wall": WALL, "free_slip": FREE_SLIP, "no_slip": NO_SLIP}
+
 #: Kernel sum Σ VⱼWⱼ at the ghost below which the wall is dry there: the particle takes ρ0.
 WET_MIN = 0.05
 
@@ -25,3 +32,21 @@ def boundary_density(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, ob
     if a00 < WET_MIN:
         return rho0
     return max(first_order(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, obx, obz), rho0)
+
+
+def wall_velocity(mode, su, sw, a00, ox, oz):
+    """Velocity [m/s] of a fixed boundary particle, from the Shepard sums at its ghost
+    (su, sw = Σ Vⱼ vⱼ Wⱼ, a00 = Σ Vⱼ Wⱼ) and the offset (ox, oz) from it to the ghost [m]."""
+    if a00 < WET_MIN:
+        return 0.0, 0.0
+    ux = su / a00
+    uz = sw / a00
+    if mode == NO_SLIP:
+        return -ux, -uz
+    L = (ox * ox + oz * oz) ** 0.5
+    if L == 0.0:
+        return 0.0, 0.0
+    nx = ox / L
+    nz = oz / L
+    un = ux * nx + uz * nz
+    return ux - 2.0 * un * nx, uz - 2.0 * un * nz

@@ -15,7 +15,7 @@ from typing import Callable
 import numba
 import numpy as np
 
-from . import __version__, eos, geometry, integrators, loops, timestep, wavemakers
+from . import __version__, eos, geometry, integrators, loops, mdbc, timestep, wavemakers
 from .case import Case, CaseError
 from .neighbours import CellList, Grid, gather
 from .forces import ForceLog
@@ -87,6 +87,7 @@ class Simulation:
         dtype = np.float32 if sch.precision == "float32" else np.float64
         self.integrator = integrators.get(sch)
         self.mdbc = sch.boundary == "mdbc"
+        self._slip = mdbc.SLIP_MODES[sch.wall_velocity]
         ghost_rows = ("ghost_x", "ghost_z") if self.mdbc else ()
         self.particles = ParticleSet(built["x"], built["z"], built["vx"], built["vz"], built["rho"],
                                      built["kind"], built["body"], built["solid"], dtype,
@@ -129,7 +130,8 @@ class Simulation:
         self.dt_cfl0 = sch.cfl * h / self.c0
         st = case.stability
         self.watch = Watch(x0, x1, z0, z1, st.rho_min * fl.rho0, st.rho_max * fl.rho0,
-                           st.dt_min if st.dt_min is not None else 1e-3 * self.dt_cfl0, rho0=fl.rho0)
+                           st.dt_min if st.dt_min is not None else 1e-3 * self.dt_cfl0, rho0=fl.rho0,
+                           fluid_density_only=self.mdbc)
         self.t = 0.0
         self.steps = 0
         self.evaluations = 0
@@ -155,9 +157,9 @@ class Simulation:
         if not self.mdbc:
             return
         p, c, g = self.particles, self.cells, self.cells.grid
-        self.loops.mdbc_pass(self.params, p.x, p.z, p.row("ghost_x"), p.row("ghost_z"), p.rho, p.kind,
-                             p.body, self._board_theta, self._pr2, self._cs, self._vol, c.cell_start,
-                             g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz)
+        self.loops.mdbc_pass(self.params, p.x, p.z, p.vx, p.vz, p.row("ghost_x"), p.row("ghost_z"), p.rho,
+                             p.kind, p.body, self._board_theta, self._pr2, self._cs, self._vol, c.cell_start,
+                             g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz, self._slip)
 
     def _sort(self) -> np.ndarray:
         p, c = self.particles, self.cells

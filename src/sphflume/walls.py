@@ -103,14 +103,16 @@ def _nearest_exposed(x, z, pieces):
     return wx, wz, own
 
 
-def ghost_offsets(case, x, z, kind, body, inside_solid):
+def ghost_offsets(case, x, z, kind, body, inside_solid, reach=np.inf):
     """Offsets xg − xb, zg − zb [m] of every particle's ghost node (0 for fluid particles and
     for a boundary particle that has no exposed surface near it), and for fixed particles the
     solid whose exposed surface is nearest (−1 for the rest): the structure a particle stands
     for, whose force it carries, where solids meet or overlap.
 
     ``inside_solid(solid, x, z)`` is the geometry's point predicate; ``body`` numbers the
-    wavemakers first, then the gates.
+    wavemakers first, then the gates. A particle farther than ``reach`` [m] (the kernel's
+    support) from every exposed surface never meets the fluid and gets no ghost: it would
+    otherwise extrapolate the water's pressure over that whole distance.
     """
     step = 0.1 * min(case.resolution.dx, case.resolution.spacing_z)  # exposure found to dx/10
     ox = np.zeros(x.size)
@@ -127,8 +129,8 @@ def ghost_offsets(case, x, z, kind, body, inside_solid):
     def never(px, pz):
         return np.zeros(px.shape, bool)
 
-    reach = 10.0 * max(case.resolution.dx, case.resolution.spacing_z)  # beyond any particle band
-    groups = [(kind == 1, [(*sg, k) for k, s in enumerate(fixed) for sg in solid_segments(s, reach)], buried)]
+    run_on = 10.0 * max(case.resolution.dx, case.resolution.spacing_z)  # beyond any particle band
+    groups = [(kind == 1, [(*sg, k) for k, s in enumerate(fixed) for sg in solid_segments(s, run_on)], buried)]
     nwm = len(case.wavemakers)
     for k, wm in enumerate(case.wavemakers):
         groups.append((body == k, [((wm.x, wm.z[0]), (wm.x, wm.z[1]), (1.0, 0.0), -1)], never))
@@ -139,8 +141,9 @@ def ghost_offsets(case, x, z, kind, body, inside_solid):
         if not sel.any() or not segs:
             continue
         wx, wz, own = _nearest_exposed(x[sel], z[sel], _exposed_pieces(segs, bur, step))
-        gx = np.where(np.isfinite(wx), 2.0 * (wx - x[sel]), 0.0)
-        gz = np.where(np.isfinite(wz), 2.0 * (wz - z[sel]), 0.0)
+        ok = np.isfinite(wx) & (np.hypot(wx - x[sel], wz - z[sel]) <= reach)
+        gx = np.where(ok, 2.0 * (wx - x[sel]), 0.0)
+        gz = np.where(ok, 2.0 * (wz - z[sel]), 0.0)
         ox[sel], oz[sel] = gx, gz
         surface_of[sel] = own
     return ox, oz, surface_of

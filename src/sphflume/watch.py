@@ -29,24 +29,24 @@ class Unstable(RuntimeError):
 
 
 @nb.njit(**OPTS)
-def _code(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi):
+def _code(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi, fluid_only):
     if not (math.isfinite(x) and math.isfinite(z) and math.isfinite(vx)
             and math.isfinite(vz) and math.isfinite(rho)):
         return NONFINITE
     if kind == 0 and (x < xlo or x > xhi or z < zlo or z > zhi):
         return OUTSIDE
-    if rho < rlo or rho > rhi:
+    if (kind == 0 or not fluid_only) and (rho < rlo or rho > rhi):
         return DENSITY
     return OK
 
 
 @nb.njit(parallel=True, **OPTS)
-def _count_bad(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi, rho0):
+def _count_bad(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi, fluid_only, rho0):
     """Unhealthy particles, and the fluid's max |ρ − ρ0|/ρ0 (the thesis' table 6-1 check)."""
     bad = 0
     var = 0.0
     for i in nb.prange(x.size):
-        if _code(x[i], z[i], vx[i], vz[i], rho[i], kind[i], xlo, xhi, zlo, zhi, rlo, rhi) != OK:
+        if _code(x[i], z[i], vx[i], vz[i], rho[i], kind[i], xlo, xhi, zlo, zhi, rlo, rhi, fluid_only) != OK:
             bad += 1
         if kind[i] == 0:
             var = max(var, abs(rho[i] - rho0) / rho0)
@@ -54,9 +54,9 @@ def _count_bad(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi, rho0):
 
 
 @nb.njit(**OPTS)
-def _first_bad(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi):
+def _first_bad(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi, fluid_only):
     for i in range(x.size):
-        c = _code(x[i], z[i], vx[i], vz[i], rho[i], kind[i], xlo, xhi, zlo, zhi, rlo, rhi)
+        c = _code(x[i], z[i], vx[i], vz[i], rho[i], kind[i], xlo, xhi, zlo, zhi, rlo, rhi, fluid_only)
         if c != OK:
             return i, c
     return -1, OK
@@ -73,14 +73,17 @@ class Watch:
     rho_hi: float
     dt_min: float
     rho0: float = 1000.0
+    fluid_density_only: bool = False     # the density band applies to fluid particles only
     max_density_variation: float = 0.0   # over the run so far
     density_variation: float = 0.0       # at the last check
 
     def check(self, particles, t: float, step: int, dt: float) -> None:
         """Raise :class:`Unstable` if the particles or the step are not healthy."""
         p = particles
-        args = (p.x, p.z, p.vx, p.vz, p.rho, p.kind,
-                self.xlo, self.xhi, self.zlo, self.zhi, self.rho_lo, self.rho_hi)
+        # the band applies to the fluid only where the wall densities are derived from the
+        # fluid's (mDBC): a wall particle's extrapolated value at an impact is no instability
+        args = (p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.xlo, self.xhi, self.zlo, self.zhi,
+                self.rho_lo, self.rho_hi, self.fluid_density_only)
         bad, var = _count_bad(*args, self.rho0)
         self.density_variation = var
         self.max_density_variation = max(self.max_density_variation, var)
