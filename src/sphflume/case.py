@@ -494,6 +494,7 @@ class Case(_Strict):
     force_interval: float | None = Field(None, gt=0, description="[s]; default gauge_interval")
     velocity_interval: float | None = Field(None, gt=0, description="[s]; default gauge_interval")
     overtopping_interval: float | None = Field(None, gt=0, description="[s]; default gauge_interval")
+    variants: dict[str, str] = Field({}, description="the variants applied (set by the loader)")
     source: str = "<memory>"
 
     @model_validator(mode="after")
@@ -581,20 +582,74 @@ def _format_loc(loc: tuple, raw: dict) -> str:
 
 
 def _apply_overrides(raw: dict, overrides: dict | None, file: str) -> dict:
+    """Set dotted keys; a number selects a list item: ``wavemakers.0.x``."""
     raw = copy.deepcopy(raw)
     for dotted, value in (overrides or {}).items():
         keys = dotted.split(".")
         node = raw
         for k in keys[:-1]:
-            node = node.setdefault(k, {})
-            if not isinstance(node, dict):
+            if isinstance(node, list):
+                if not (k.isdigit() and int(k) < len(node)):
+                    raise CaseError(file, dotted, f"'{k}' is not an index of that list (0…{len(node) - 1})")
+                node = node[int(k)]
+            else:
+                node = node.setdefault(k, {})
+            if not isinstance(node, (dict, list)):
                 raise CaseError(file, dotted, "cannot override inside a non-table value")
-        node[keys[-1]] = value
+        last = keys[-1]
+        if isinstance(node, list):
+            if not (last.isdigit() and int(last) < len(node)):
+                raise CaseError(file, dotted, f"'{last}' is not an index of that list (0…{len(node) - 1})")
+            node[int(last)] = value
+        elif value == UNSET:
+            node.pop(last, None)
+        else:
+            node[last] = value
     return raw
 
 
-def case_from_dict(raw: dict, file: str = "<memory>", overrides: dict | None = None) -> Case:
-    """Validate a raw case dictionary (as read from TOML); raise :class:`CaseError` if wrong."""
+#: An override value that removes the key (a variant that drops an option of the base case).
+UNSET = "__unset__"
+
+
+#: Variant groups a case file may define: tables of dotted overrides, picked by name.
+VARIANT_GROUPS = ("resolutions", "schemes", "domains")
+
+
+def _apply_variants(raw: dict, chosen: dict | None, file: str) -> dict:
+    """Pop the variant tables ([resolutions.preview], [schemes.thesis], …) and apply the chosen
+    ones (a group's first variant when none is chosen); unknown names are a CaseError."""
+    raw = dict(raw)
+    chosen = dict(chosen or {})
+    applied = {}
+    for group in VARIANT_GROUPS:
+        table = raw.pop(group, None)
+        want = chosen.pop(group, None)
+        if table is None:
+            if want is not None:
+                raise CaseError(file, group, f"this case defines no {group} (asked for '{want}')")
+            continue
+        if not isinstance(table, dict) or not table or not all(isinstance(v, dict) for v in table.values()):
+            raise CaseError(file, group, "must be tables of dotted overrides, e.g. [resolutions.preview]")
+        name = want if want is not None else next(iter(table))
+        if name not in table:
+            raise CaseError(file, group, f"no variant '{name}' (this case has: {', '.join(table)})")
+        raw = _apply_overrides(raw, table[name], f"{file} [{group}.{name}]")
+        applied[group] = name
+    if chosen:
+        raise CaseError(file, next(iter(chosen)), f"not a variant group (groups: {', '.join(VARIANT_GROUPS)})")
+    if applied:
+        raw["variants"] = applied
+    return raw
+
+
+def case_from_dict(raw: dict, file: str = "<memory>", overrides: dict | None = None,
+                   variants: dict | None = None) -> Case:
+    """Validate a raw case dictionary (as read from TOML); raise :class:`CaseError` if wrong.
+
+    ``variants`` picks, per group (``VARIANT_GROUPS``), one of the case's variant tables,
+    applied before ``overrides``."""
+    raw = _apply_variants(raw, variants, file)
     raw = _apply_overrides(raw, overrides, file)
     if "source" in raw:
         raise CaseError(file, "source", "reserved key; do not set it in a case file")
@@ -616,7 +671,7 @@ def case_from_dict(raw: dict, file: str = "<memory>", overrides: dict | None = N
         raise CaseError(file, "", str(err)) from None
 
 
-def load_case(name_or_path: str | Path, overrides: dict | None = None) -> Case:
+def load_case(name_or_path: str | Path, overrides: dict | None = None, variants: dict | None = None) -> Case:
     """Load a built-in case by name, or a TOML case file by path, and validate it.
 
     ``overrides`` maps dotted keys to values (``{"resolution.dx": 0.005}``), applied before
@@ -627,7 +682,7 @@ def load_case(name_or_path: str | Path, overrides: dict | None = None) -> Case:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise CaseError(file, "", f"not valid TOML: {err}") from None
-    return case_from_dict(raw, file, overrides)
+    return case_from_dict(raw, file, overrides, variants)
 
 
 def _read(name_or_path: str | Path) -> tuple[str, str]:

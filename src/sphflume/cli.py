@@ -3,6 +3,9 @@
     sphflume cases                       list the built-in cases
     sphflume check FILE                  validate a case file, run nothing
     sphflume run CASE_OR_FILE [--out DIR] [--end-time T] [--threads N] [--set KEY=VALUE ...]
+                 [--resolution NAME] [--scheme NAME] [--domain NAME]
+    sphflume validate CASE [--resolution preview|thesis|fine] [...]   run, then write the report
+    sphflume report CASE RUN_DIR                                      rebuild a report from a run
 """
 from __future__ import annotations
 
@@ -45,7 +48,29 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a case key, e.g. --set resolution.dx=0.01 (repeatable)")
     r.add_argument("--no-vtk", action="store_true", help="do not write particle files")
+    v = sub.add_parser("validate", help="run a laboratory case and write its validation report")
+    v.add_argument("case", help="hsiao_lin2010, ramsden1993 or esteban2008")
+    v.add_argument("--out", help="output folder (default: the case's output.folder + the variants)")
+    v.add_argument("--end-time", type=float, help="physical end time [s] (default: the case's)")
+    v.add_argument("--threads", type=int, help="CPU threads (default: all cores)")
+    v.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a case key")
+    for q in (r, v, c):
+        q.add_argument("--resolution", help="the case's resolution variant (default: its first, preview)")
+        q.add_argument("--scheme", help="the case's scheme variant: modern (default) or thesis")
+        q.add_argument("--domain", help="the case's domain variant (hsiao_lin2010: full or short)")
+    rp = sub.add_parser("report", help="rebuild the validation report of a finished run")
+    rp.add_argument("case", help="hsiao_lin2010, ramsden1993 or esteban2008")
+    rp.add_argument("run_dir", help="the run's output folder")
     return p
+
+
+def _variants(args) -> dict:
+    out = {}
+    for group, name in (("resolutions", "resolution"), ("schemes", "scheme"), ("domains", "domain")):
+        val = getattr(args, name, None)
+        if val is not None:
+            out[group] = val
+    return out
 
 
 def main(argv=None) -> int:
@@ -61,7 +86,23 @@ def main(argv=None) -> int:
                 t.add_row(name, desc)
             Console().print(t)
             return 0
-        case = load_case(args.case, _overrides(args.set))
+        if args.command == "report":
+            return _report(args.case, args.run_dir)
+        case = load_case(args.case, _overrides(args.set), _variants(args))
+        if args.command == "validate":
+            from . import experiments
+            if experiments.get(case.name) is None:
+                print(f"error: {args.case}: not a laboratory case (validate: {', '.join(experiments.EXPERIMENTS)})",
+                      file=sys.stderr)
+                return 2
+            if args.out is None:
+                tag = "_".join(case.variants.values())
+                args.out = f"{case.output.folder}_{tag}" if tag else case.output.folder
+            args.no_vtk = False
+            rc = _run(case, args)
+            if rc not in (0, 1):
+                return rc
+            return _report(case.name, args.out)
         if args.command == "check":
             from . import eos, kernels
             from .geometry import build_particles
@@ -107,6 +148,37 @@ def _run(case, args) -> int:
           f"({i['particle_steps_per_s']:.3g} particle-steps/s); results in {res.out_dir} "
           f"(particles.pvd for ParaView, run.json)")
     return 0 if i["status"] == "completed" else 1
+
+
+def _report(case_name: str, run_dir) -> int:
+    from pathlib import Path
+
+    from . import experiments, report
+    from .results import Run
+    exp = experiments.get(case_name)
+    if exp is None:
+        print(f"error: {case_name}: not a laboratory case (report: {', '.join(experiments.EXPERIMENTS)})",
+              file=sys.stderr)
+        return 2
+    run_dir = Path(run_dir)
+    if not (run_dir / "run.json").is_file():
+        print(f"error: {run_dir}: no run.json (not a finished run's folder)", file=sys.stderr)
+        return 2
+    folder = run_dir / "report"
+    folder.mkdir(exist_ok=True)
+    intro, rows, figs, notes = exp.compare(Run(run_dir), folder)
+    md, page = report.write(folder, exp.TITLE, intro, rows, figs, notes)
+    from rich.console import Console
+    from rich.table import Table
+    t = Table(title=exp.TITLE)
+    for col in ("quantity", "measured", "thesis SPHysics", "sphflume", "error", "target"):
+        t.add_column(col)
+    for r in rows:
+        t.add_row(r.quantity + (f" [{r.unit}]" if r.unit else ""), report._fmt(r.measured), report._fmt(r.thesis),
+                  report._fmt(r.sphflume), report._err(r), r.target)
+    Console(width=160).print(t)
+    print(f"report: {page} (and {md.name}, figures beside it)")
+    return 0
 
 
 if __name__ == "__main__":

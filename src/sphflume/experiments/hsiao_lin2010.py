@@ -1,0 +1,158 @@
+"""Hsiao & Lin (2010): solitary wave H/h = 0.35 over a 1:20 beach onto a trapezoidal seawall
+(thesis §4.3, §6.1.3). Measured records: ``data/hsiao_lin_2010`` (digitized from the paper's
+Fig. 8 by the Basilisk project; t = 0 when the crest passes WG1).
+"""
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ..report import Figure, Row, plot_series, plot_snapshots
+from ..results import Run, peak
+
+CASE = "hsiao_lin2010"
+TITLE = "Hsiao & Lin (2010) — solitary wave on a seawall"
+H, h = 0.07, 0.2
+# beds under the gauges that stand on or behind the seawall (GEOMETRY.txt): their records are
+# the local depth
+BED = {"WG28": 0.18 + (13.732 - 13.6) * 0.076 / 0.30, "WG37": 0.256 - (14.005 - 13.948) * 0.054 / 0.097,
+       "WG40": (14.12 - 10.0) / 20.0}
+# figures the thesis quotes (§6.1.3): its reading of the paper, and its own SPHysics results
+THESIS_READING = {"WG1": 0.062, "WG3": 0.070, "WG10": 0.082}
+THESIS_SPH = {"WG1": 0.057, "WG3": 0.052, "WG10": 0.060}
+MEASURED_FORCE = {"Fh": 148.0, "Fv": 40.0}   # N/m
+THESIS_FORCE = {"Fh": 70.0, "Fv": 19.0}
+TAW_Q = 0.00042  # m³/s per m: the thesis' TAW estimate (eqs 6-3, 6-4, ξm = 1.36, all γ = 1)
+
+
+def measured() -> dict[str, np.ndarray]:
+    """Measured records: gauge name → (t [s] from the crest at WG1, η or depth [m])."""
+    folder = resources.files("sphflume.experiments") / "data" / "hsiao_lin_2010"
+    out = {}
+    for name in ("wg1", "wg3", "wg10", "wg22", "wg28", "wg37", "wg40"):
+        a = np.loadtxt(str(folder / name))
+        out[name.upper()] = a
+    return out
+
+
+def _outlines(run: Run):
+    from ..case import case_from_dict
+    from ..structures import polygons
+    raw = dict(run.info["case"])
+    raw.pop("source", None)
+    case = case_from_dict(raw)
+    return [list(map(tuple, p)) for s in case.solids if s.type != "tank" for p in polygons(s)]
+
+
+def compare(run: Run, figdir: Path):
+    """(intro lines, rows, figures, notes) of the report."""
+    g = run.series("gauges")
+    meas = measured()
+    t_wg1, _ = peak(g.t, g["WG1"] - h)
+    rows, notes = [], []
+    rec_end = max(a[-1, 0] for a in meas.values())
+    lines = []
+    for name, a in meas.items():
+        sim_t = g.t - t_wg1
+        sim = g[name] - (BED[name] if name in BED else h)
+        window = (sim_t >= a[0, 0] - 0.5) & (sim_t <= a[-1, 0] + 0.5)
+        _, mp = peak(a[:, 0], a[:, 1])
+        _, sp = peak(sim_t[window], sim[window])
+        what = "depth on the structure" if name in BED else "crest elevation η"
+        measured_txt = f"{mp:.4g}" + (f" (thesis' reading {THESIS_READING[name]})" if name in THESIS_READING else "")
+        rows.append(Row(f"{name} peak {what}", "m", measured_txt, THESIS_SPH.get(name), sp,
+                        "±10 %" if name in ("WG1", "WG3", "WG10") else "", reference=mp,
+                        tolerance=0.10 if name in ("WG1", "WG3", "WG10") else None))
+        lines.append(dict(title=f"{name} (x = {run.info['gauges'][[q['name'] for q in run.info['gauges']].index(name)]['x']} m)",
+                          ylabel="depth [m]" if name in BED else "η [m]", xlim=(a[0, 0] - 0.5, rec_end + 0.5),
+                          lines=[(a[:, 0], a[:, 1], "measured", "k.-"), (sim_t, sim, "sphflume", "r-")]))
+    plot_series(figdir / "gauges.png", lines, xlabel="t − t(crest at WG1) [s]")
+    figs = [Figure("gauges.png", "Free surface at the gauges against the measured records (time from the "
+                   "crest passing WG1; on and behind the seawall: local depth)")]
+
+    f = run.series("forces")
+    fx, fz = f["front_sampling_Fx"], f["front_sampling_Fz"]
+    bx, bz = f["back_sampling_Fx"], f["back_sampling_Fz"]
+    _, fh = peak(f.t, fx + bx)
+    _, fv = peak(f.t, -(fz + bz))
+    _, fh_d = peak(f.t, f["seawall_Fx"])
+    _, fv_d = peak(f.t, -f["seawall_Fz"])
+    rows += [Row("peak horizontal force F_h (sampling volumes, both faces)", "N/m", MEASURED_FORCE["Fh"],
+                 THESIS_FORCE["Fh"], fh, "±15 %", reference=MEASURED_FORCE["Fh"], tolerance=0.15),
+             Row("peak vertical force F_v (sampling volumes, both faces, downward)", "N/m", MEASURED_FORCE["Fv"],
+                 THESIS_FORCE["Fv"], fv, "±15 %", reference=MEASURED_FORCE["Fv"], tolerance=0.15),
+             Row("peak F_h (boundary particles)", "N/m", MEASURED_FORCE["Fh"], None, fh_d, "±15 %",
+                 reference=MEASURED_FORCE["Fh"], tolerance=0.15),
+             Row("peak F_v (boundary particles, downward)", "N/m", MEASURED_FORCE["Fv"], None, fv_d, "±15 %",
+                 reference=MEASURED_FORCE["Fv"], tolerance=0.15)]
+    ft = f.t - t_wg1
+    plot_series(figdir / "forces.png", [
+        dict(title="horizontal force on the seawall", ylabel="F_h [N/m]",
+             lines=[(ft, fx + bx, "sampling volumes", "r-"), (ft, f["seawall_Fx"], "boundary particles", "b-"),
+                    (ft[[0, -1]], [MEASURED_FORCE["Fh"]] * 2, "measured peak", "k--")]),
+        dict(title="vertical force on the seawall (downward positive)", ylabel="F_v [N/m]",
+             lines=[(ft, -(fz + bz), "sampling volumes", "r-"), (ft, -f["seawall_Fz"], "boundary particles", "b-"),
+                    (ft[[0, -1]], [MEASURED_FORCE["Fv"]] * 2, "measured peak", "k--")])],
+        xlabel="t − t(crest at WG1) [s]")
+    figs.append(Figure("forces.png", "Force histories on the seawall, per metre width"))
+
+    p = run.series("pressure")
+    plot_series(figdir / "pressures.png", [
+        dict(title="front face (p1 at the toe … p8 near the crest)", ylabel="p [Pa]",
+             lines=[(p.t - t_wg1, p[n], n, "-") for n in p.names if n.startswith("front")]),
+        dict(title="back face", ylabel="p [Pa]",
+             lines=[(p.t - t_wg1, p[n], n, "-") for n in p.names if n.startswith("back")])],
+        xlabel="t − t(crest at WG1) [s]")
+    figs.append(Figure("pressures.png", "Pressure on the seawall faces (first-order kernel interpolation at the face)"))
+
+    o = run.series("overtopping")
+    V, Q = o["crest_V"], o["crest_Q"]
+    on = Q > 0.02 * max(Q.max(), 1e-12)
+    t_q0, t_q1 = (o.t[on][0], o.t[on][-1]) if on.any() else (np.nan, np.nan)
+    q_mean = float(V[-1] / (t_q1 - t_q0)) if on.any() and t_q1 > t_q0 else float("nan")
+    rows += [Row("overtopping volume past the crest", "m³/m", None, None, float(V[-1]), "", None),
+             Row("mean overtopping rate while it overtops (vs TAW eq 6-3)", "m³/s/m", f"TAW {TAW_Q}", None, q_mean,
+                 "estimate", reference=TAW_Q)]
+    plot_series(figdir / "overtopping.png", [
+        dict(title="volume past the crest's landward edge", ylabel="V [m³/m]", lines=[(o.t - t_wg1, V, "sphflume", "b-")]),
+        dict(title="overtopping discharge", ylabel="Q [m³/s/m]", lines=[(o.t - t_wg1, Q, "sphflume", "b-")])],
+        xlabel="t − t(crest at WG1) [s]")
+    figs.append(Figure("overtopping.png", "Overtopping volume and discharge"))
+
+    dv = run.info["max_density_variation"]
+    rows.append(Row("max density variation |ρ−ρ0|/ρ0", "", "< 0.01 (Monaghan)", None, dv, "< 1 %",
+                    reference=0.0, tolerance=0.01, absolute=True))
+
+    wm = run.series("wavemakers")
+    if wm is not None:
+        plot_series(figdir / "board.png", [dict(title="piston (thesis fig 6-13)", ylabel="X [m], U [m/s]",
+                    lines=[(wm.t, wm["X0"], "displacement X", "b-"), (wm.t, wm["U0"], "velocity U", "r-")])])
+        figs.append(Figure("board.png", "Goring piston trajectory: stroke and velocity"))
+
+    if run.frames:
+        outl = _outlines(run)
+        t_f, _ = peak(f.t, fx + bx)
+        t_q, _ = peak(o.t, Q)
+        instants = [t_wg1, t_wg1 + peak(g.t - t_wg1, g["WG10"])[0], t_f, t_q]
+        frames = [run.frame_near(t) for t in sorted(set(instants)) if np.isfinite(t)]
+        for field in ("velocity", "pressure"):
+            plot_snapshots(figdir / f"snapshots_{field}.png", frames, field, (11.5, 15.0), (0.0, 0.45), outl)
+            figs.append(Figure(f"snapshots_{field}.png", f"Particles coloured by {field}: crest at WG1, crest at "
+                               "WG10, peak horizontal force, peak overtopping"))
+        early = [run.frame_near(t) for t in (2.0, 2.5)]
+        plot_snapshots(figdir / "formation.png", early, "velocity", (0.0, 6.0), (0.0, 0.4), outl)
+        figs.append(Figure("formation.png", "Wave formation at t = 2.0 and 2.5 s (thesis fig 6-12)"))
+
+    intro = [f"Run: {run.info['particles']['fluid']} fluid + {run.info['particles']['boundary']} boundary particles, "
+             f"dx = {run.info['case']['resolution']['dx']} m, variants {run.info['case'].get('variants', {})}, "
+             f"{run.info['steps']} steps to t = {run.info['t_end']:.3g} s in {run.info['wall_s']:.0f} s "
+             f"on {run.info['machine']['threads']} thread(s) ({run.info['machine']['platform']}).",
+             "Measured: the paper's Fig. 8 records as digitized by the Basilisk project (t = 0 when the "
+             "crest passes WG1); the thesis' own reading of the same figure is given beside them. "
+             "Forces: 148 and 40 N/m (paper, via the thesis). Thesis SPHysics: §6.1.3."]
+    notes = [f"Simulated crest passes WG1 at t = {t_wg1:.3f} s; every record is shifted by that.",
+             "F_h, F_v: the fluid force on the front and back faces by the sampling-volume method "
+             "(columns dx off each face, extrapolated to it), and the sum over the seawall's boundary particles."]
+    return intro, rows, figs, notes

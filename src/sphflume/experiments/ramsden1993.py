@@ -1,0 +1,123 @@
+"""Ramsden (1993): solitary wave breaking on a 1:50 beach, bore impact on a vertical wall
+(thesis §4.1, §6.1.1; table 4-1). The measurements are the figures of table 4-1 and the
+4.5 N peak force on the 4.95 cm instrumented section of the wall."""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from ..report import Figure, Row, plot_series, plot_snapshots
+from ..results import Run, peak
+
+CASE = "ramsden1993"
+TITLE = "Ramsden (1993) — solitary wave, breaking, bore impact on a wall"
+H0_h0, h0 = 0.288, 0.47
+TOE, SLOPE, WALL = 0.52, 1 / 50, 23.77  # foot of the 1:50 slope and the wall [m] (the case file)
+B_SECTION = 0.0495  # instrumented width [m]
+TABLE_4_1 = {"H0/h0": 0.288, "H_b": 0.203, "H_b/h_b": 1.21, "x_b": 15.6, "H": 0.049, "c_w": 1.26}
+THESIS = {"H0/h0": 0.290, "x_b": 15.0, "H_b/h_b": 1.2, "F": 4.6}  # §6.1.1, high resolution
+F_MEASURED = 4.5  # N on the instrumented section
+
+
+def bed(x):
+    """Bed elevation [m] at x."""
+    return np.where(x < TOE, 0.0, (np.asarray(x) - TOE) * SLOPE)
+
+
+def _gauges(run: Run):
+    g = run.series("gauges")
+    xs = np.array([float(re.sub("^G", "", n)) for n in g.names])
+    return g, xs, np.stack([g[n] for n in g.names], 1)
+
+
+def compare(run: Run, figdir: Path):
+    g, xs, zs = _gauges(run)
+    eta = zs - h0
+    rows, figs, notes = [], [], []
+    # H0/h0: the crest at the first gauges (flat bed, well before shoaling)
+    flat = xs <= 6.0
+    H0 = float(np.nanmax(eta[:, flat]))
+    rows.append(Row("H0/h0 (crest over the flat bed)", "", TABLE_4_1["H0/h0"], THESIS["H0/h0"], H0 / h0, "±0.5 %",
+                    reference=TABLE_4_1["H0/h0"], tolerance=0.005))
+    # breaking: where the crest (highest surface over time at each gauge) is greatest
+    crest = np.nanmax(eta, axis=0)
+    on_beach = (xs >= 10.0) & (xs <= 21.0)
+    k = np.flatnonzero(on_beach)[np.nanargmax(crest[on_beach])]
+    x_b, H_b = float(xs[k]), float(crest[k])
+    h_b = float(h0 - bed(x_b))
+    rows += [Row("breaking point x_b (largest crest)", "m", TABLE_4_1["x_b"], THESIS["x_b"], x_b, "±0.3 m",
+                 reference=TABLE_4_1["x_b"], tolerance=0.3, absolute=True),
+             Row("breaking height H_b", "m", TABLE_4_1["H_b"], None, H_b, "", reference=TABLE_4_1["H_b"]),
+             Row("H_b/h_b", "", TABLE_4_1["H_b/h_b"], THESIS["H_b/h_b"], H_b / h_b, "±5 %",
+                 reference=TABLE_4_1["H_b/h_b"], tolerance=0.05)]
+    # bore: depth 0.4 m from the wall, celerity between x = 21.5 and 23.37 m (first arrival)
+    depth = zs - bed(xs)[None, :]
+    i_near = int(np.argmin(abs(xs - 23.37)))
+    i_far = int(np.argmin(abs(xs - 21.5)))
+    t = g.t
+    d_near = depth[:, i_near]
+    still = float(np.nanmedian(d_near[t < 2.0]))
+    arrive = lambda d, s: t[np.flatnonzero(d > s + 0.01)[0]] if (d > s + 0.01).any() else np.nan  # noqa: E731
+    t_near = arrive(d_near, still)
+    t_far = arrive(depth[:, i_far], float(np.nanmedian(depth[t < 2.0, i_far])))
+    c_w = float((xs[i_near] - xs[i_far]) / (t_near - t_far)) if np.isfinite(t_near) and t_near > t_far else np.nan
+    # bore height: the depth just behind its front (the first 0.3 s after arrival)
+    Hbore = float(np.nanmax(d_near[(t >= t_near) & (t <= t_near + 0.3)])) if np.isfinite(t_near) else np.nan
+    rows += [Row("bore height H 0.4 m from the wall", "m", TABLE_4_1["H"], "≈0.05", Hbore, "±10 %",
+                 reference=TABLE_4_1["H"], tolerance=0.10),
+             Row("bore celerity c_w (x = 21.5 → 23.37 m)", "m/s", TABLE_4_1["c_w"], None, c_w, "±10 %",
+                 reference=TABLE_4_1["c_w"], tolerance=0.10)]
+    # force on the instrumented section, and Ramsden's eq 2-2 with the simulated bore height
+    f = run.series("forces")
+    _, F = peak(f.t, f["section_Fx"])
+    _, Fs = peak(f.t, f["section_sampling_Fx"])
+    F22 = 0.5 * 9810 * B_SECTION * (2 * TABLE_4_1["H"] + 0.005) ** 2
+    rows += [Row("peak force on the 4.95 cm section (boundary particles)", "N", F_MEASURED, THESIS["F"], F, "±15 %",
+                 reference=F_MEASURED, tolerance=0.15),
+             Row("peak force on the section (sampling volumes)", "N", F_MEASURED, THESIS["F"], Fs, "±15 %",
+                 reference=F_MEASURED, tolerance=0.15),
+             Row("Ramsden eq 2-2 ½γb(2H + h_w)², H = 4.9 cm (theory)", "N", f"{F22:.3g}", None, F, "",
+                 reference=F22)]
+    # runup: the highest surface at the wall over the still-water level there
+    i_wall = int(np.argmax(xs))
+    runup = float(np.nanmax(zs[:, i_wall]) - h0)
+    rows.append(Row("first runup on the wall above SWL", "m", "≈0.06–0.07 (Ramsden)", "0.08 (high res.)", runup, "",
+                    reference=0.065))
+    dv = run.info["max_density_variation"]
+    rows.append(Row("max density variation |ρ−ρ0|/ρ0", "", "< 0.01", None, dv, "< 1 %", reference=0.0,
+                    tolerance=0.01, absolute=True))
+
+    plot_series(figdir / "crest.png", [dict(title="crest along the flume (breaking where it peaks)", ylabel="η max [m]",
+                lines=[(xs, crest, "sphflume", "b.-"), ([TABLE_4_1["x_b"]], [TABLE_4_1["H_b"]], "Ramsden: x_b, H_b", "ks")])],
+                xlabel="x [m]")
+    figs.append(Figure("crest.png", "Highest surface elevation reached at each gauge; breaking point"))
+    sel = [n for n in ("G2", "G10", "G15.5", "G21.5", "G23.37", "G23.76") if n in g.names]
+    plot_series(figdir / "gauges.png", [dict(title=n, ylabel="z surface [m]", lines=[(g.t, g[n], "sphflume", "b-")])
+                                        for n in sel])
+    figs.append(Figure("gauges.png", "Surface elevation at gauges along the flume"))
+    plot_series(figdir / "force.png", [dict(title="force on the instrumented 4.95 cm section", ylabel="F [N]",
+                lines=[(f.t, f["section_Fx"], "boundary particles", "b-"),
+                       (f.t, f["section_sampling_Fx"], "sampling volumes", "r-"),
+                       (f.t[[0, -1]], [F_MEASURED] * 2, "Ramsden peak 4.5 N", "k--")])])
+    figs.append(Figure("force.png", "Wall force history (thesis fig 6-6)"))
+    if run.frames:
+        t_f, _ = peak(f.t, f["section_Fx"])
+        k_b = int(np.nanargmax(eta[:, k]))
+        frames = [run.frame_near(tt) for tt in (t[k_b] - 0.4, t[k_b], t_f - 0.3, t_f)]
+        for field in ("velocity", "pressure"):
+            plot_snapshots(figdir / f"snapshots_{field}.png", frames, field, (12.0, 24.0), (0.0, 0.8))
+            figs.append(Figure(f"snapshots_{field}.png", f"Coloured by {field}: before and at breaking, before and "
+                               "at the peak wall force"))
+    intro = [f"Run: {run.info['particles']['fluid']} fluid + {run.info['particles']['boundary']} boundary particles, "
+             f"dx = {run.info['case']['resolution']['dx']} m, variants {run.info['case'].get('variants', {})}, "
+             f"{run.info['steps']} steps to t = {run.info['t_end']:.3g} s in {run.info['wall_s']:.0f} s "
+             f"on {run.info['machine']['threads']} thread(s).",
+             "Measured: Ramsden (1993) as tabulated in the thesis (table 4-1) and its §6.1.1; thesis SPHysics: "
+             "§6.1.1 (high resolution)."]
+    notes = ["x_b: the gauge (every 0.25 m from 14 to 21 m) where the crest is highest; H_b its crest "
+             "over the still water; h_b the still-water depth there (bed of the case file).",
+             "Bore: first arrival where the depth rises 1 cm above its still value; height = the highest "
+             "depth in the following 0.3 s."]
+    return intro, rows, figs, notes

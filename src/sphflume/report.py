@@ -1,0 +1,169 @@
+"""Validation reports: a run compared with an experiment, as Markdown and HTML with figures.
+
+An experiment module (``experiments``) turns a run into ``Row``s (quantity · measured ·
+thesis SPHysics · sphflume · error · target) and figures; this module lays them out. It reads
+files only (run folder → report), so a report can be rebuilt from a finished run.
+"""
+from __future__ import annotations
+
+import html
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only, no display
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+@dataclass
+class Row:
+    """One compared quantity. ``reference`` is the value the error is taken against."""
+    quantity: str
+    unit: str
+    measured: float | str | None
+    thesis: float | str | None
+    sphflume: float | None
+    target: str = ""
+    reference: float | None = None
+    tolerance: float | None = None  # relative (0.1 = ±10 %), or None: no pass/fail
+    absolute: bool = False          # tolerance in the quantity's unit instead
+
+    @property
+    def error(self) -> float | None:
+        if self.reference is None or self.sphflume is None or not math.isfinite(self.sphflume):
+            return None
+        d = self.sphflume - self.reference
+        return d if self.absolute else d / self.reference
+
+    @property
+    def passed(self) -> bool | None:
+        e = self.error
+        return None if e is None or self.tolerance is None else abs(e) <= self.tolerance
+
+
+@dataclass
+class Figure:
+    file: str
+    caption: str
+
+
+def _fmt(v, digits=4) -> str:
+    if v is None:
+        return "—"
+    if isinstance(v, str):
+        return v
+    if not math.isfinite(v):
+        return "n/a"
+    return f"{v:.{digits}g}"
+
+
+def _err(r: Row) -> str:
+    e = r.error
+    if e is None:
+        return "—"
+    s = f"{e:+.3g} {r.unit}" if r.absolute else f"{100 * e:+.1f} %"
+    mark = {True: " ✓", False: " ✗", None: ""}[r.passed]
+    return s + mark
+
+
+def table_markdown(rows: list[Row]) -> str:
+    out = ["| quantity | measured | thesis SPHysics | sphflume | error | target |",
+           "|---|---:|---:|---:|---:|---|"]
+    for r in rows:
+        u = f" [{r.unit}]" if r.unit else ""
+        out.append(f"| {r.quantity}{u} | {_fmt(r.measured)} | {_fmt(r.thesis)} | {_fmt(r.sphflume)} | "
+                   f"{_err(r)} | {r.target} |")
+    return "\n".join(out)
+
+
+def write(folder: Path, title: str, intro: list[str], rows: list[Row], figures: list[Figure],
+          notes: list[str]) -> tuple[Path, Path]:
+    """Write ``report.md`` and ``report.html`` into ``folder`` (figures already there)."""
+    folder = Path(folder)
+    md = [f"# {title}", ""] + intro + ["", "## Comparison", "", table_markdown(rows), ""]
+    if notes:
+        md += ["## Notes", ""] + [f"- {n}" for n in notes] + [""]
+    md += ["## Figures", ""]
+    for f in figures:
+        md += [f"![{f.caption}]({f.file})", "", f"*{f.caption}*", ""]
+    (folder / "report.md").write_text("\n".join(md))
+
+    def cell(v):
+        return f"<td>{html.escape(v)}</td>"
+    trs = "".join("<tr>" + "".join(cell(c) for c in (
+        r.quantity + (f" [{r.unit}]" if r.unit else ""), _fmt(r.measured), _fmt(r.thesis), _fmt(r.sphflume),
+        _err(r), r.target)) + "</tr>" for r in rows)
+    figs = "".join(f'<figure><img src="{html.escape(f.file)}" style="max-width:100%"><figcaption>'
+                   f"{html.escape(f.caption)}</figcaption></figure>" for f in figures)
+    page = (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+            "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
+            "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}td:first-child{text-align:left}"
+            "</style></head><body>"
+            f"<h1>{html.escape(title)}</h1>" + "".join(f"<p>{html.escape(p)}</p>" for p in intro if p)
+            + "<h2>Comparison</h2><table><tr><th>quantity</th><th>measured</th><th>thesis SPHysics</th>"
+            "<th>sphflume</th><th>error</th><th>target</th></tr>" + trs + "</table>"
+            + ("<h2>Notes</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>" if notes else "")
+            + "<h2>Figures</h2>" + figs + "</body></html>")
+    (folder / "report.html").write_text(page)
+    return folder / "report.md", folder / "report.html"
+
+
+# ---------------------------------------------------------------------------- figures
+
+def plot_series(path: Path, panels: list[dict], xlabel="t [s]") -> None:
+    """One panel per dict: {title, ylabel, lines: [(t, v, label, style)]}."""
+    n = len(panels)
+    cols = 2 if n > 3 else 1
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(6.5 * cols, 2.3 * rows + 0.4), squeeze=False)
+    for ax, p in zip(axes.ravel(), panels):
+        for t, v, label, style in p["lines"]:
+            ax.plot(t, v, style, label=label, lw=1.2, ms=3)
+        ax.set_title(p["title"], fontsize=9)
+        ax.set_ylabel(p.get("ylabel", ""), fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+        if p.get("xlim"):
+            ax.set_xlim(*p["xlim"])
+        ax.legend(fontsize=7)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel(xlabel, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_snapshots(path: Path, frames: list[tuple[float, dict]], field: str, xlim, zlim, outlines=()) -> None:
+    """Fluid particles of each frame coloured by |velocity| [m/s] or pressure [Pa]."""
+    n = len(frames)
+    fig, axes = plt.subplots(n, 1, figsize=(11, 1.9 * n + 0.5), squeeze=False)
+    for ax, (t, fr) in zip(axes[:, 0], frames):
+        pts = fr["points"]
+        fl = fr["type"] == 0
+        if field == "velocity":
+            v = fr["velocity"]
+            c = np.hypot(v[:, 0], v[:, 2])[fl]
+            label = "|v| [m/s]"
+        else:
+            c = fr["pressure"][fl]
+            label = "p [Pa]"
+        sc = ax.scatter(pts[fl, 0], pts[fl, 2], c=c, s=1.5, cmap="jet", linewidths=0)
+        b = ~fl
+        ax.scatter(pts[b, 0], pts[b, 2], c="0.5", s=0.8, linewidths=0)
+        for poly in outlines:
+            q = np.asarray(poly + poly[:1])
+            ax.plot(q[:, 0], q[:, 1], "k-", lw=0.6)
+        ax.set_xlim(*xlim)
+        ax.set_ylim(*zlim)
+        ax.set_aspect("auto")
+        ax.set_title(f"t = {t:.2f} s", fontsize=8)
+        ax.tick_params(labelsize=7)
+        fig.colorbar(sc, ax=ax, label=label, pad=0.01)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,61 @@
+"""Smoke tests of the three laboratory cases: each preview runs a few tenths of a second and
+every probe reads finite, plausible values; the validation report builds from the run."""
+import math
+
+import numpy as np
+import pytest
+
+import sphflume
+from sphflume import experiments
+from sphflume.case import load_case
+from sphflume.cli import main
+from sphflume.results import Run
+
+# still-water level and the gauges' beds where they are not on the flat bottom
+SWL = {"hsiao_lin2010": 0.2, "ramsden1993": 0.47, "esteban2008": 0.15}
+
+
+@pytest.mark.parametrize("name", experiments.EXPERIMENTS)
+def test_preview_runs_and_every_probe_is_plausible(name, tmp_path):
+    case = load_case(name, {"time.end": 0.25, "time.output_interval": 0.25})
+    assert case.variants["resolutions"] == "preview" and case.variants["schemes"] == "modern"
+    sim = sphflume.Simulation(case, out_dir=tmp_path, progress=False)
+    res = sim.run()
+    assert res.info["status"] == "completed"
+    run = Run(tmp_path)
+    g = run.series("gauges")
+    for n in g.names:
+        z = g[n]
+        # wet gauges read the still water to a few mm at t ≤ 0.25 s (the wave has not arrived;
+        # the dam-break bore of esteban2008 has not reached its gauges); dry ones read NaN
+        wet = np.isfinite(z)
+        if wet.any():
+            assert np.all(np.abs(z[wet] - SWL[name]) < 0.012), (n, z[wet].min(), z[wet].max())
+    p = run.series("pressure")
+    for n in p.names:
+        v = p[n]
+        # a submerged probe reads ≥ 0 and less than the deepest hydrostatic pressure (+ ringing)
+        ok = np.isfinite(v)
+        assert np.all(v[ok] > -200) and np.all(v[ok] < 1000 * 9.81 * 0.35 * 1.3), n
+    f = run.series("forces")
+    for n in f.names:
+        assert np.isfinite(f[n]).all(), n
+    assert res.info["max_density_variation"] < 0.01
+    # the report builds from these files (its table rows exist; the values are those of a
+    # 0.25 s run, so nothing is asserted about them here)
+    assert main(["report", name, str(tmp_path)]) == 0
+    page = (tmp_path / "report" / "report.html").read_text()
+    assert "<table>" in page and page.count("<tr>") >= 4
+
+
+def test_variants_select_the_thesis_parameters():
+    # table 5-4: h = 0.0065 m at dx = 0.005 with h = 0.92·√(dx²+dz²); c0 = 15·√(g·0.2) = 21.01 m/s
+    c = load_case("hsiao_lin2010", variants={"resolutions": "thesis", "schemes": "thesis"})
+    assert c.resolution.h == pytest.approx(0.0065, abs=1e-4)
+    assert c.scheme.kernel == "cubic_spline" and c.scheme.viscosity == "laminar_sps"
+    assert 15.0 * math.sqrt(9.81 * c.eos.depth) == pytest.approx(21.01, abs=0.01)
+    s = load_case("hsiao_lin2010", variants={"domains": "short"})
+    assert s.domain.x[0] == 3.0 and s.wavemakers[0].x == 3.0
+    from sphflume.case import CaseError
+    with pytest.raises(CaseError, match=r"resolutions: no variant 'huge' \(this case has: preview, thesis, fine\)"):
+        load_case("hsiao_lin2010", variants={"resolutions": "huge"})
