@@ -40,7 +40,16 @@ def test_preview_runs_and_every_probe_is_plausible(name, tmp_path):
     f = run.series("forces")
     for n in f.names:
         assert np.isfinite(f[n]).all(), n
-    assert res.info["max_density_variation"] < 0.01
+    # before the wave or bore arrives the density varies by its hydrostatic part,
+    # (1 + ρ0 g d/B)^(1/γ) − 1 ≈ 1/coef_sound² at the deepest point, plus the start: the
+    # piston's first push (measured +8 % of the static part for ramsden1993) or the dam-break
+    # column's first slump against the still water (measured +17 %, esteban2008). Within 15 %
+    # resp. 30 % of it (the shock of a gate's void slammed shut was six times it).
+    prm = sim.params
+    depth = max(SWL[name], 0.32 if name == "esteban2008" else 0.0)
+    static = (1 + prm.rho0 * prm.g * depth / prm.b) ** (1 / prm.gamma) - 1
+    allowed = 1.30 if name == "esteban2008" else 1.15
+    assert res.info["max_density_variation"] < allowed * static, (res.info["max_density_variation"], static)
     # the report builds from these files (its table rows exist; the values are those of a
     # 0.25 s run, so nothing is asserted about them here)
     assert main(["report", name, str(tmp_path)]) == 0

@@ -27,27 +27,30 @@ def test_velocity_profile_boxes_read_the_flow_they_hold(tmp_out):
 
 
 def test_overtopping_counts_the_volume_that_spills_over_a_crest(tmp_out):
-    # a block of water 0.3 m × 0.06 m (0.018 m³/m) on a platform tilted 1:5 down to its edge at
-    # x = 0.5 m pours over that edge into a basin. By t = 1.6 s it has all crossed: the volume
-    # counted past the section is the block's within 2 % (a particle is m/ρ0 = dx² of water),
-    # never more, and the discharge integrates back to it (trapezoidal rule on the samples).
+    # a block of water 0.3 m × 0.06 m (0.018 m³/m) resting on a platform that slopes 1:2.5 down
+    # to its edge at x = 0.5 m slides off and pours over that edge into a basin. By t = 1.2 s it
+    # has all crossed (measured: 0.978 of it at 1.0 s, all at 1.2 s): the volume counted past the
+    # section is the block's within 2 % (a particle is m/ρ0 = dx² of water), never more, and
+    # the discharge integrates back to it (trapezoidal rule on the samples; measured 1.0004).
     dx = 0.01
-    case = make_case(domain=dict(x=[0.0, 1.5], z=[0.0, 0.6]), resolution=dict(dx=dx, coef_dx=1.4142136),
-                     eos=dict(coef_sound=10.0, depth=0.3), time=dict(end=1.6, output_interval=1.6),
-                     fluid_regions=[dict(type="polygon", points=[[0.0, 0.3], [0.3, 0.24], [0.3, 0.3], [0.0, 0.36]])],
-                     solids=[dict(type="polygon", points=[[0.0, 0.0], [0.5, 0.0], [0.5, 0.2], [0.0, 0.3]]),
-                             dict(type="tank", x=[0.0, 1.5], z=[0.0, 0.6], walls=["left", "right", "bottom"])],
+    zt = lambda x: 0.2 + 0.4 * (0.5 - x)  # noqa: E731  (the platform's top)
+    case = make_case(domain=dict(x=[-0.3, 1.5], z=[0.0, 0.8]), resolution=dict(dx=dx, coef_dx=1.4142136),
+                     eos=dict(coef_sound=10.0, depth=0.3), time=dict(end=1.2, output_interval=1.2),
+                     fluid_regions=[dict(type="polygon", points=[[0.0, zt(0.0)], [0.3, zt(0.3)], [0.3, zt(0.3) + 0.06],
+                                                                 [0.0, zt(0.0) + 0.06]])],
+                     solids=[dict(type="polygon", points=[[-0.3, 0.0], [0.5, 0.0], [0.5, 0.2], [-0.3, zt(-0.3)]]),
+                             dict(type="tank", x=[-0.3, 1.5], z=[0.0, 0.8], walls=["right", "bottom"])],
                      overtopping=[dict(name="edge", x=0.5)], gauge_interval=0.01)
     sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
     V0 = sim.particles.n_fluid * dx * dx
-    assert V0 == pytest.approx(0.018, rel=0.05)  # the block, staircased on the lattice (0.0174)
+    assert V0 == pytest.approx(0.018, rel=0.03)  # the block on the lattice
     sim.run()
     names, a = read_series(tmp_out / "overtopping.csv")
     assert names == ["edge_V", "edge_Q"]
     t, V, Q = a[:, 0], a[:, 1], a[:, 2]
     assert V[0] == 0.0 and abs(V[-1] / V0 - 1) < 0.02 and V.max() <= V0 + 1e-12
     assert abs(np.trapezoid(Q, t) / V[-1] - 1) < 0.02
-    assert Q.max() > 0.02  # it poured (peak discharge O(0.05) m³/s per m)
+    assert Q.max() > 0.02  # it poured (peak discharge measured 0.060 m³/s per m)
 
 
 def _flap_case(tmp_path, rows):

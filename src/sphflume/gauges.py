@@ -100,8 +100,8 @@ class PressureProbes:
         p, c, g = sim.particles, sim.cells, sim.cells.grid
         sim.loops.pressure_field(sim.params, p.rho, self._p)
         sim.loops.interpolate_linear(sim.params, self.px, self.pz, p.x, p.z, p.kind, sim.volumes(),
-                                     self._p, c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz,
-                                     self.with_boundary, WET_MIN, self._out)
+                                     self._p, p.vx, p.vz, c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx,
+                                     g.ncz, self.with_boundary, WET_MIN, self._out)
         return self._out.copy()
 
     def __call__(self, sim) -> None:

@@ -258,6 +258,51 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
             sum_w[k] = sw
             sum_wf[k] = swf
 
+    @nb.njit(**OPTS)
+    def corrected_sums(prm, qx, qz, x, z, kind, vol, field, vx, vz, cell_start, gx0, gz0, inv_cell,
+                       ncx, ncz, with_boundary):
+        """The sums of ``interpolation`` at the point (qx, qz) [m] for the field f:
+        (a00 … a22, Σ VfW, Σ Vf∂ₓW, Σ Vf∂zW, Σ V vx W, Σ V vz W), over the fluid particles
+        (and the boundary particles too if ``with_boundary``)."""
+        h = prm.h
+        ix = min(max(int(math.floor((qx - gx0) * inv_cell)), R), ncx - 1 - R)
+        iz = min(max(int(math.floor((qz - gz0) * inv_cell)), R), ncz - 1 - R)
+        a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
+        r0 = r1 = r2 = 0.0
+        su = sw = 0.0
+        for rz in range(-R, R + 1):
+            j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
+            for j in range(j0, j1):
+                if kind[j] != 0 and not with_boundary:
+                    continue
+                dx = x[j] - qx
+                dz = z[j] - qz
+                rr = dx * dx + dz * dz
+                if rr >= prm.r2max:
+                    continue
+                r = math.sqrt(rr)
+                v = vol[j]
+                w = kw(r, h) * v
+                fw = kf(r, h) * v
+                wxg = -dx * fw  # Vⱼ ∇_g W(x_g − x_j)
+                wzg = -dz * fw
+                a00 += w
+                a01 += dx * w
+                a02 += dz * w
+                a10 += wxg
+                a11 += dx * wxg
+                a12 += dz * wxg
+                a20 += wzg
+                a21 += dx * wzg
+                a22 += dz * wzg
+                fj = field[j]
+                r0 += fj * w
+                r1 += fj * wxg
+                r2 += fj * wzg
+                su += w * vx[j]
+                sw += w * vz[j]
+        return a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, su, sw
+
     @nb.njit(parallel=True, **OPTS)
     def mdbc_pass(prm, x, z, vx, vz, gox, goz, rho, kind, body, theta, pr2, cs, vol, cell_start,
                   gx0, gz0, inv_cell, ncx, ncz, slip):
@@ -266,7 +311,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         particle's ghost offset is turned by its body's angle theta[body] [rad] (flaps).
         Fixed particles also get the velocity ``mdbc.wall_velocity`` (slip mode ``slip``)
         makes from the fluid's Shepard velocity at the ghost."""
-        h, m = prm.h, prm.mass
+        m = prm.mass
         for i in nb.prange(x.size):
             if kind[i] == 0:
                 continue
@@ -282,43 +327,9 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 if th != 0.0:
                     c, s = math.cos(th), math.sin(th)
                     ox, oz = c * ox - s * oz, s * ox + c * oz
-            qx = x[i] + ox
-            qz = z[i] + oz
-            ix = min(max(int(math.floor((qx - gx0) * inv_cell)), R), ncx - 1 - R)
-            iz = min(max(int(math.floor((qz - gz0) * inv_cell)), R), ncz - 1 - R)
-            a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
-            r0 = r1 = r2 = 0.0
-            su = sw = 0.0
-            for rz in range(-R, R + 1):
-                j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
-                for j in range(j0, j1):
-                    if kind[j] != 0:
-                        continue
-                    dx = x[j] - qx
-                    dz = z[j] - qz
-                    rr = dx * dx + dz * dz
-                    if rr >= prm.r2max:
-                        continue
-                    r = math.sqrt(rr)
-                    w = kw(r, h)
-                    fw = kf(r, h)
-                    v = vol[j]
-                    su += v * w * vx[j]
-                    sw += v * w * vz[j]
-                    wxg = -dx * fw  # ∇_g W(x_g − x_j)
-                    wzg = -dz * fw
-                    a00 += v * w
-                    a01 += v * dx * w
-                    a02 += v * dz * w
-                    a10 += v * wxg
-                    a11 += v * dx * wxg
-                    a12 += v * dz * wxg
-                    a20 += v * wzg
-                    a21 += v * dx * wzg
-                    a22 += v * dz * wzg
-                    r0 += m * w
-                    r1 += m * wxg
-                    r2 += m * wzg
+            a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, su, sw = corrected_sums(
+                prm, x[i] + ox, z[i] + oz, x, z, kind, vol, rho, vx, vz, cell_start, gx0, gz0, inv_cell,
+                ncx, ncz, False)
             rb = _mdbc_density(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, -ox, -oz, prm.rho0)
             if kind[i] == 1 and slip != 0:
                 vx[i], vz[i] = _mdbc_velocity(slip, su, sw, a00, ox, oz)
@@ -329,47 +340,15 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
             vol[i] = m / rb
 
     @nb.njit(parallel=True, **OPTS)
-    def interpolate_linear(prm, px, pz, x, z, kind, vol, field, cell_start, gx0, gz0, inv_cell, ncx, ncz,
-                           with_boundary, wet_min, out):
+    def interpolate_linear(prm, px, pz, x, z, kind, vol, field, vx, vz, cell_start, gx0, gz0, inv_cell,
+                           ncx, ncz, with_boundary, wet_min, out):
         """First-order consistent interpolate of ``field`` at points (px, pz) [m]
         (``interpolation.first_order``) over the fluid particles (and the boundary particles if
         ``with_boundary``); NaN where Σ Vⱼ W < wet_min (no water there)."""
-        h = prm.h
         for k in nb.prange(px.size):
-            qx, qz = px[k], pz[k]
-            ix = min(max(int(math.floor((qx - gx0) * inv_cell)), R), ncx - 1 - R)
-            iz = min(max(int(math.floor((qz - gz0) * inv_cell)), R), ncz - 1 - R)
-            a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
-            r0 = r1 = r2 = 0.0
-            for rz in range(-R, R + 1):
-                j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
-                for j in range(j0, j1):
-                    if kind[j] != 0 and not with_boundary:
-                        continue
-                    dx = x[j] - qx
-                    dz = z[j] - qz
-                    rr = dx * dx + dz * dz
-                    if rr >= prm.r2max:
-                        continue
-                    r = math.sqrt(rr)
-                    v = vol[j]
-                    w = kw(r, h) * v
-                    fw = kf(r, h) * v
-                    wxg = -dx * fw
-                    wzg = -dz * fw
-                    a00 += w
-                    a01 += dx * w
-                    a02 += dz * w
-                    a10 += wxg
-                    a11 += dx * wxg
-                    a12 += dz * wxg
-                    a20 += wzg
-                    a21 += dx * wzg
-                    a22 += dz * wzg
-                    fj = field[j]
-                    r0 += fj * w
-                    r1 += fj * wxg
-                    r2 += fj * wzg
+            a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, _, _ = corrected_sums(
+                prm, px[k], pz[k], x, z, kind, vol, field, vx, vz, cell_start, gx0, gz0, inv_cell,
+                ncx, ncz, with_boundary)
             if a00 < wet_min:
                 out[k] = np.nan
             else:

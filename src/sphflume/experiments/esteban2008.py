@@ -8,6 +8,7 @@ import numpy as np
 
 from ..report import Figure, Row, plot_series, plot_snapshots
 from ..results import Run, peak
+from .common import density_rows
 
 CASE = "esteban2008"
 TITLE = "Esteban et al. (2008) — dam-break bore onto a caisson"
@@ -37,9 +38,7 @@ def compare(run: Run, figdir: Path):
     _, fs = peak(f.t, f["front_sampling_Fx"])
     rows += [Row("peak horizontal force on the caisson (boundary particles)", "N/m", None, None, fx, ""),
              Row("peak horizontal force on the caisson face (sampling volumes)", "N/m", None, None, fs, "")]
-    dv = run.info["max_density_variation"]
-    rows.append(Row("max density variation |ρ−ρ0|/ρ0", "", "< 0.01", None, dv, "< 1 %", reference=0.0,
-                    tolerance=0.01, absolute=True))
+    rows += density_rows(run)
     figs = []
     plot_series(figdir / "gauges.png", [
         dict(title="mid-tank gauge (thesis fig 6-9)", ylabel="η [m]",

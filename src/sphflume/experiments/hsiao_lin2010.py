@@ -11,6 +11,7 @@ import numpy as np
 
 from ..report import Figure, Row, plot_series, plot_snapshots
 from ..results import Run, peak
+from .common import density_rows
 
 CASE = "hsiao_lin2010"
 TITLE = "Hsiao & Lin (2010) — solitary wave on a seawall"
@@ -121,9 +122,7 @@ def compare(run: Run, figdir: Path):
         xlabel="t − t(crest at WG1) [s]")
     figs.append(Figure("overtopping.png", "Overtopping volume and discharge"))
 
-    dv = run.info["max_density_variation"]
-    rows.append(Row("max density variation |ρ−ρ0|/ρ0", "", "< 0.01 (Monaghan)", None, dv, "< 1 %",
-                    reference=0.0, tolerance=0.01, absolute=True))
+    rows += density_rows(run)
 
     wm = run.series("wavemakers")
     if wm is not None:
@@ -154,5 +153,8 @@ def compare(run: Run, figdir: Path):
              "Forces: 148 and 40 N/m (paper, via the thesis). Thesis SPHysics: §6.1.3."]
     notes = [f"Simulated crest passes WG1 at t = {t_wg1:.3f} s; every record is shifted by that.",
              "F_h, F_v: the fluid force on the front and back faces by the sampling-volume method "
-             "(columns dx off each face, extrapolated to it), and the sum over the seawall's boundary particles."]
+             "(columns dx off each face, extrapolated to it), and the sum over the seawall's boundary particles.",
+             "A pressure acting normal to the 1:3.95 front face pushes with F_h/F_v = 0.076/0.30 = 0.25; the "
+             "quoted measured peaks (148 and 40 N/m, ratio 3.7) cannot both come from that face, so they are "
+             "compared as quoted, and the ratio of the simulated peaks is the check of the face's geometry."]
     return intro, rows, figs, notes

@@ -10,6 +10,7 @@ import numpy as np
 
 from ..report import Figure, Row, plot_series, plot_snapshots
 from ..results import Run, peak
+from .common import density_rows
 
 CASE = "ramsden1993"
 TITLE = "Ramsden (1993) — solitary wave, breaking, bore impact on a wall"
@@ -42,7 +43,8 @@ def compare(run: Run, figdir: Path):
     rows.append(Row("H0/h0 (crest over the flat bed)", "", TABLE_4_1["H0/h0"], THESIS["H0/h0"], H0 / h0, "±0.5 %",
                     reference=TABLE_4_1["H0/h0"], tolerance=0.005))
     # breaking: where the crest (highest surface over time at each gauge) is greatest
-    crest = np.nanmax(eta, axis=0)
+    with np.errstate(all="ignore"):
+        crest = np.array([np.nanmax(c) if np.isfinite(c).any() else np.nan for c in eta.T])
     on_beach = (xs >= 10.0) & (xs <= 21.0)
     k = np.flatnonzero(on_beach)[np.nanargmax(crest[on_beach])]
     x_b, H_b = float(xs[k]), float(crest[k])
@@ -80,14 +82,21 @@ def compare(run: Run, figdir: Path):
                  reference=F_MEASURED, tolerance=0.15),
              Row("Ramsden eq 2-2 ½γb(2H + h_w)², H = 4.9 cm (theory)", "N", f"{F22:.3g}", None, F, "",
                  reference=F22)]
-    # runup: the highest surface at the wall over the still-water level there
-    i_wall = int(np.argmax(xs))
-    runup = float(np.nanmax(zs[:, i_wall]) - h0)
-    rows.append(Row("first runup on the wall above SWL", "m", "≈0.06–0.07 (Ramsden)", "0.08 (high res.)", runup, "",
-                    reference=0.065))
-    dv = run.info["max_density_variation"]
-    rows.append(Row("max density variation |ρ−ρ0|/ρ0", "", "< 0.01", None, dv, "< 1 %", reference=0.0,
-                    tolerance=0.01, absolute=True))
+    # runup: the highest fluid particle within 3 spacings of the wall, over the frames, above
+    # the still-water level (a sheet on the wall is too thin for a fluid-fraction gauge)
+    dx = run.info["case"]["resolution"]["dx"]
+    tops = []
+    for _, path in run.frames:
+        from ..output import read_vtu
+        fr = read_vtu(path)
+        pts, fl = fr["points"], fr["type"] == 0
+        near = fl & (pts[:, 0] > WALL - 3 * dx)
+        if near.any():
+            tops.append(pts[near, 2].max())
+    runup = float(max(tops) - h0) if tops else float("nan")
+    rows.append(Row("highest runup on the wall above SWL (fluid particles, frames every output interval)", "m",
+                    "≈0.06–0.07 (first runup)", "0.08 (high res.)", runup, "", reference=0.065))
+    rows += density_rows(run)
 
     plot_series(figdir / "crest.png", [dict(title="crest along the flume (breaking where it peaks)", ylabel="η max [m]",
                 lines=[(xs, crest, "sphflume", "b.-"), ([TABLE_4_1["x_b"]], [TABLE_4_1["H_b"]], "Ramsden: x_b, H_b", "ks")])],
