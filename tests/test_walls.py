@@ -146,15 +146,15 @@ def test_face_errors_name_the_key():
     with pytest.raises(CaseError, match=r"face_probes\[0\]\.face: solids\[0\] \(seawall\) has no face 'frnt' "
                                         r"\(its faces: front, crest, back\)"):
         sphflume.Simulation(_seawall_case("mdbc", face_probes=[dict(name="p", solid=0, face="frnt", count=3)]),
-                            write_vtk=False, progress=False).run()
+                            write_vtk=False, progress=False)
     with pytest.raises(CaseError, match=r"face_probes\[0\]\.x: 13.95 is not on face 'front'"):
         sphflume.Simulation(_seawall_case("mdbc", face_probes=[dict(name="p", solid=0, face="front", x=[13.95])]),
-                            write_vtk=False, progress=False).run()
+                            write_vtk=False, progress=False)
     with pytest.raises(CaseError, match=r"forces\[0\]: method = 'sampling' needs face"):
         _seawall_case("mdbc", forces=[dict(name="f", solid=0, method="sampling")])
     with pytest.raises(CaseError, match=r"forces\[0\].face: solids\[1\] \(beach\) has no face 'front'"):
         sphflume.Simulation(_seawall_case("mdbc", forces=[dict(name="f", solid=1, method="sampling", face="front")]),
-                            write_vtk=False, progress=False).run()
+                            write_vtk=False, progress=False)
 
 
 def test_mdbc_vertical_wall_force_and_weight(tmp_out):

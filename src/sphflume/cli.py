@@ -105,7 +105,9 @@ def main(argv=None) -> int:
             return _report(case.name, args.out)
         if args.command == "check":
             from . import eos, kernels
+            from .faces import check_faces
             from .geometry import build_particles
+            check_faces(case)
             from .simulation import speed_of_sound
             c0 = speed_of_sound(case)
             built = build_particles(case, kernels.get(case.scheme.kernel).SUPPORT,

@@ -130,3 +130,13 @@ def face_probe_points(case, k: int):
     px, pz = f.point_at(s)
     px, pz = px + fp.offset * f.n[0], pz + fp.offset * f.n[1]
     return [f"{fp.name}{i + 1}" for i in range(s.size)], px, pz
+
+
+def check_faces(case) -> None:
+    """Raise a CaseError for any face a probe or a sampling force names that its solid lacks, or
+    a probe position that is not on its face (so a case fails before it runs)."""
+    for k in range(len(case.face_probes)):
+        face_probe_points(case, k)
+    for k, fp in enumerate(case.forces):
+        if fp.method == "sampling":
+            face_of(case, f"forces[{k}].face", fp.solid, fp.face)

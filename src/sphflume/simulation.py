@@ -18,6 +18,7 @@ import numpy as np
 from . import __version__, eos, geometry, integrators, loops, mdbc, timestep, wavemakers
 from .case import Case, CaseError
 from .neighbours import CellList, Grid, gather
+from .faces import check_faces
 from .forces import ForceLog
 from .gauges import PressureProbes, WaveGauges
 from .overtopping import OvertoppingLog
@@ -79,6 +80,7 @@ class Simulation:
         self.progress = progress
 
         sch, fl, res = case.scheme, case.fluid, case.resolution
+        check_faces(case)  # a probe on a face that does not exist fails here, before any work
         self.loops = loops.build(sch.kernel, sch.viscosity, sch.density_diffusion)
         self.c0 = speed_of_sound(case)
         b = eos.tait_b(fl.rho0, self.c0, fl.gamma)

@@ -6,9 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..report import Figure, Row, plot_series, plot_snapshots
+from ..report import Figure, Row, plot_series
 from ..results import Run, peak
-from .common import density_rows
+from .common import density_rows, run_line, snapshot_figures
 
 CASE = "esteban2008"
 TITLE = "Esteban et al. (2008) — dam-break bore onto a caisson"
@@ -58,15 +58,9 @@ def compare(run: Run, figdir: Path):
                 lines=[(f.t, f["caisson_Fx"], "boundary particles", "b-"),
                        (f.t, f["front_sampling_Fx"], "sampling volumes", "r-")])])
     figs.append(Figure("force.png", "Force on the caisson per metre width"))
-    if run.frames:
-        frames = [run.frame_near(tt) for tt in (4.05, 4.25, 4.5, 4.95)]
-        for field in ("velocity", "pressure"):
-            plot_snapshots(figdir / f"snapshots_{field}.png", frames, field, (7.0, 10.5), (0.0, 0.6))
-            figs.append(Figure(f"snapshots_{field}.png", f"Coloured by {field} at the thesis' instants 4.05, 4.25, "
-                               "4.5, 4.95 s (figs 6-7, 6-8)"))
-    intro = [f"Run: {run.info['particles']['fluid']} fluid + {run.info['particles']['boundary']} boundary particles, "
-             f"dx = {run.info['case']['resolution']['dx']} m, variants {run.info['case'].get('variants', {})}, "
-             f"{run.info['steps']} steps to t = {run.info['t_end']:.3g} s in {run.info['wall_s']:.0f} s.",
+    figs += snapshot_figures(run, figdir, (4.05, 4.25, 4.5, 4.95), (7.0, 10.5), (0.0, 0.6),
+                             "the thesis' instants 4.05, 4.25, 4.5, 4.95 s (figs 6-7, 6-8)")
+    intro = [run_line(run),
              "Measured: Esteban et al. (2008) as read in the thesis §6.1.2 (crests 7.8 cm mid-tank, 10.2 cm "
              "reflected, ≈20 cm off the caisson at 4.35 s). The flume's dimensions are assumptions stated in "
              "the case file: the comparison is of a plausible reconstruction, not of the lab flume."]

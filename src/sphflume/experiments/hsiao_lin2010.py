@@ -11,7 +11,7 @@ import numpy as np
 
 from ..report import Figure, Row, plot_series, plot_snapshots
 from ..results import Run, peak
-from .common import density_rows
+from .common import density_rows, run_line, snapshot_figures
 
 CASE = "hsiao_lin2010"
 TITLE = "Hsiao & Lin (2010) — solitary wave on a seawall"
@@ -135,19 +135,14 @@ def compare(run: Run, figdir: Path):
         t_f, _ = peak(f.t, fx + bx)
         t_q, _ = peak(o.t, Q)
         instants = [t_wg1, t_wg1 + peak(g.t - t_wg1, g["WG10"])[0], t_f, t_q]
-        frames = [run.frame_near(t) for t in sorted(set(instants)) if np.isfinite(t)]
-        for field in ("velocity", "pressure"):
-            plot_snapshots(figdir / f"snapshots_{field}.png", frames, field, (11.5, 15.0), (0.0, 0.45), outl)
-            figs.append(Figure(f"snapshots_{field}.png", f"Particles coloured by {field}: crest at WG1, crest at "
-                               "WG10, peak horizontal force, peak overtopping"))
+        figs += snapshot_figures(run, figdir, sorted(t for t in set(instants) if np.isfinite(t)), (11.5, 15.0),
+                                 (0.0, 0.45), "crest at WG1, crest at WG10, peak horizontal force, peak overtopping",
+                                 outl)
         early = [run.frame_near(t) for t in (2.0, 2.5)]
         plot_snapshots(figdir / "formation.png", early, "velocity", (0.0, 6.0), (0.0, 0.4), outl)
         figs.append(Figure("formation.png", "Wave formation at t = 2.0 and 2.5 s (thesis fig 6-12)"))
 
-    intro = [f"Run: {run.info['particles']['fluid']} fluid + {run.info['particles']['boundary']} boundary particles, "
-             f"dx = {run.info['case']['resolution']['dx']} m, variants {run.info['case'].get('variants', {})}, "
-             f"{run.info['steps']} steps to t = {run.info['t_end']:.3g} s in {run.info['wall_s']:.0f} s "
-             f"on {run.info['machine']['threads']} thread(s) ({run.info['machine']['platform']}).",
+    intro = [run_line(run),
              "Measured: the paper's Fig. 8 records as digitized by the Basilisk project (t = 0 when the "
              "crest passes WG1); the thesis' own reading of the same figure is given beside them. "
              "Forces: 148 and 40 N/m (paper, via the thesis). Thesis SPHysics: §6.1.3."]

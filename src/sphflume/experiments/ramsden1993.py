@@ -8,9 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..report import Figure, Row, plot_series, plot_snapshots
+from ..report import Figure, Row, plot_series
 from ..results import Run, peak
-from .common import density_rows
+from .common import density_rows, run_line, snapshot_figures
 
 CASE = "ramsden1993"
 TITLE = "Ramsden (1993) — solitary wave, breaking, bore impact on a wall"
@@ -111,18 +111,11 @@ def compare(run: Run, figdir: Path):
                        (f.t, f["section_sampling_Fx"], "sampling volumes", "r-"),
                        (f.t[[0, -1]], [F_MEASURED] * 2, "Ramsden peak 4.5 N", "k--")])])
     figs.append(Figure("force.png", "Wall force history (thesis fig 6-6)"))
-    if run.frames:
-        t_f, _ = peak(f.t, f["section_Fx"])
-        k_b = int(np.nanargmax(eta[:, k]))
-        frames = [run.frame_near(tt) for tt in (t[k_b] - 0.4, t[k_b], t_f - 0.3, t_f)]
-        for field in ("velocity", "pressure"):
-            plot_snapshots(figdir / f"snapshots_{field}.png", frames, field, (12.0, 24.0), (0.0, 0.8))
-            figs.append(Figure(f"snapshots_{field}.png", f"Coloured by {field}: before and at breaking, before and "
-                               "at the peak wall force"))
-    intro = [f"Run: {run.info['particles']['fluid']} fluid + {run.info['particles']['boundary']} boundary particles, "
-             f"dx = {run.info['case']['resolution']['dx']} m, variants {run.info['case'].get('variants', {})}, "
-             f"{run.info['steps']} steps to t = {run.info['t_end']:.3g} s in {run.info['wall_s']:.0f} s "
-             f"on {run.info['machine']['threads']} thread(s).",
+    t_f, _ = peak(f.t, f["section_Fx"])
+    k_b = int(np.nanargmax(eta[:, k]))
+    figs += snapshot_figures(run, figdir, (t[k_b] - 0.4, t[k_b], t_f - 0.3, t_f), (12.0, 24.0), (0.0, 0.8),
+                             "before and at breaking, before and at the peak wall force")
+    intro = [run_line(run),
              "Measured: Ramsden (1993) as tabulated in the thesis (table 4-1) and its §6.1.1; thesis SPHysics: "
              "§6.1.1 (high resolution)."]
     notes = ["x_b: the gauge (every 0.25 m from 14 to 21 m) where the crest is highest; H_b its crest "
