@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..output import read_vtu
 from ..report import Figure, Row, plot_series
 from ..results import Run, peak
 from .common import density_rows, run_line, snapshot_figures
@@ -87,7 +88,6 @@ def compare(run: Run, figdir: Path):
     dx = run.info["case"]["resolution"]["dx"]
     tops = []
     for _, path in run.frames:
-        from ..output import read_vtu
         fr = read_vtu(path)
         pts, fl = fr["points"], fr["type"] == 0
         near = fl & (pts[:, 0] > WALL - 3 * dx)
