@@ -22,6 +22,7 @@ import numpy as np
 from .faces import face_of
 from .loops import pressure_field
 from .output import CsvLog, read_series
+from .sampling import bin_means
 
 
 def solid_force(sim, solid: int) -> tuple[float, float]:
@@ -35,13 +36,8 @@ def solid_force(sim, solid: int) -> tuple[float, float]:
 def column_means(q, s, p, offset, dq, edges):
     """Mean pressure [Pa] of the particles in each box [offset ± dq/2] × [edges[k], edges[k+1]]
     (NaN where a box is empty)."""
-    sel = np.abs(q - offset) <= 0.5 * dq
-    k = np.searchsorted(edges, s[sel], side="right") - 1
-    ok = (k >= 0) & (k < edges.size - 1)
-    n = np.bincount(k[ok], minlength=edges.size - 1).astype(float)
-    tot = np.bincount(k[ok], weights=p[sel][ok], minlength=edges.size - 1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(n > 0, tot / n, np.nan)
+    mean, _ = bin_means(np.abs(q - offset) <= 0.5 * dq, s, edges, p)
+    return mean
 
 
 class SamplingColumn:

@@ -89,8 +89,6 @@ class PressureProbes:
         self.pz = np.array(pz, float)
         self.with_boundary = sim.mdbc
         self._out = np.zeros(self.px.size)
-        self._w = np.zeros(self.px.size)
-        self._wp = np.zeros(self.px.size)
         self._p = np.zeros(sim.particles.n)
         self.log = CsvLog(Path(folder) / "pressure.csv", self.names)
 

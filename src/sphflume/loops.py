@@ -233,10 +233,9 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
 
     @nb.njit(parallel=True, **OPTS)
     def interpolate(prm, px, pz, x, z, kind, vol, field, cell_start, gx0, gz0, inv_cell, ncx, ncz,
-                    sum_w, sum_wf, with_boundary=False):
-        """Kernel sums over fluid particles (and boundary particles too if ``with_boundary``)
-        at points (px, pz) [m]: Σ Vⱼ W (over fluid: the fluid fraction, 1 inside the water)
-        and Σ Vⱼ W fⱼ; their ratio is the Shepard interpolate of f."""
+                    sum_w, sum_wf):
+        """Kernel sums over fluid particles at points (px, pz) [m]: Σ Vⱼ W (the fluid fraction,
+        1 inside the water) and Σ Vⱼ W fⱼ; their ratio is the Shepard interpolate of f."""
         for k in nb.prange(px.size):
             ix = min(max(int(math.floor((px[k] - gx0) * inv_cell)), R), ncx - 1 - R)
             iz = min(max(int(math.floor((pz[k] - gz0) * inv_cell)), R), ncz - 1 - R)
@@ -245,7 +244,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
             for rz in range(-R, R + 1):
                 j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
                 for j in range(j0, j1):
-                    if kind[j] != 0 and not with_boundary:
+                    if kind[j] != 0:
                         continue
                     dx = px[k] - x[j]
                     dz = pz[k] - z[j]

@@ -7,19 +7,12 @@ from pathlib import Path
 import numpy as np
 
 from .output import CsvLog
+from .sampling import bin_means
 
 
 def box_means(x, z, u, w, x0, x1, edges):
     """Mean (u, w) [m/s] and count of the particles in [x0, x1) × [edges[k], edges[k+1])."""
-    sel = (x >= x0) & (x < x1)
-    k = np.searchsorted(edges, z[sel], side="right") - 1
-    ok = (k >= 0) & (k < edges.size - 1)
-    nb = edges.size - 1
-    n = np.bincount(k[ok], minlength=nb).astype(float)
-    su = np.bincount(k[ok], weights=u[sel][ok], minlength=nb)
-    sw = np.bincount(k[ok], weights=w[sel][ok], minlength=nb)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(n > 0, su / n, np.nan), np.where(n > 0, sw / n, np.nan), n
+    return bin_means((x >= x0) & (x < x1), z, edges, u, w)
 
 
 class VelocityProfiles:

@@ -107,7 +107,6 @@ class Simulation:
         nb_ = max(1, len(self.boards))
         # rows: disp_x, disp_z, vel_x, vel_z, theta, omega, hinge_x, hinge_z (rigid motions)
         self._board_motion = np.zeros((8, nb_))
-        self._board_theta = np.zeros(nb_)  # flap angles [rad] (turns the mDBC ghost offsets)
         self.integrator.init_state(self.particles)
         h = res.h
         self.params = loops.Params(
@@ -160,7 +159,7 @@ class Simulation:
             return
         p, c, g = self.particles, self.cells, self.cells.grid
         self.loops.mdbc_pass(self.params, p.x, p.z, p.vx, p.vz, p.row("ghost_x"), p.row("ghost_z"), p.rho,
-                             p.kind, p.body, self._board_theta, self._pr2, self._cs, self._vol, c.cell_start,
+                             p.kind, p.body, self._board_motion[4], self._pr2, self._cs, self._vol, c.cell_start,
                              g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz, self._slip)
 
     def _sort(self) -> np.ndarray:
@@ -206,7 +205,6 @@ class Simulation:
                 axis = 1 if self._board_axis[k] == "z" else 0  # row offset: x or z
                 m[axis, k] = law.displacement(t)
                 m[2 + axis, k] = law.velocity(t)
-        self._board_theta[:] = m[4]
         p = self.particles
         integrators.move_boards(p.f, p.kind, p.body, *m)
 
