@@ -8,8 +8,8 @@ import time
 import numpy as np
 
 import sphflume
-from sphflume import loops
-from sphflume.neighbours import gather
+from sphflume.engine import loops
+from sphflume.engine.neighbours import gather
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--dp", type=float, default=0.005)

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 import sphflume
-from sphflume.case import case_from_dict
-from sphflume.loops import pressure_field
+from sphflume.setup.case import case_from_dict
+from sphflume.engine.loops import pressure_field
 
 
 def make_case(**sections):

@@ -3,7 +3,7 @@ import numpy as np
 
 import sphflume
 from conftest import make_case
-from sphflume.analytic import ritter_front, stoker
+from sphflume.physics.analytic import ritter_front, stoker
 
 G = 9.81
 

@@ -6,8 +6,8 @@ import pytest
 
 import sphflume
 from conftest import make_case
-from sphflume.case import CaseError
-from sphflume.damping import factor
+from sphflume.setup.case import CaseError
+from sphflume.engine.damping import factor
 
 
 def test_damping_factor_rises_as_the_square_of_the_distance_into_the_zone():

@@ -7,9 +7,9 @@ import pytest
 
 import sphflume
 from sphflume import experiments
-from sphflume.case import load_case
+from sphflume.setup.case import load_case
 from sphflume.cli import main
-from sphflume.results import Run
+from sphflume.io.results import Run
 
 # still-water level and the gauges' beds where they are not on the flat bottom
 SWL = {"hsiao_lin2010": 0.2, "ramsden1993": 0.47, "esteban2008": 0.15}
@@ -65,6 +65,6 @@ def test_variants_select_the_thesis_parameters():
     assert 15.0 * math.sqrt(9.81 * c.eos.depth) == pytest.approx(21.01, abs=0.01)
     s = load_case("hsiao_lin2010", variants={"domains": "short"})
     assert s.domain.x[0] == 3.0 and s.wavemakers[0].x == 3.0
-    from sphflume.case import CaseError
+    from sphflume.setup.case import CaseError
     with pytest.raises(CaseError, match=r"resolutions: no variant 'huge' \(this case has: preview, thesis, fine\)"):
         load_case("hsiao_lin2010", variants={"resolutions": "huge"})

@@ -3,7 +3,7 @@ import numpy as np
 
 import sphflume
 from conftest import make_case
-from sphflume.forces import read_forces
+from sphflume.measure.forces import read_forces
 
 
 def test_hydrostatic_force_on_a_wall_and_the_weight_on_the_tank(tmp_out):
@@ -39,7 +39,7 @@ def test_probe_resort_keeps_forces_with_their_particles(tmp_out):
     # probes re-sort the particles between steps; the rates the force probes read must move
     # with them. Scramble a consistent state (particles and rates by the same permutation),
     # let refresh() sort it back, and the force on each solid is unchanged (to round-off).
-    from sphflume.forces import solid_force
+    from sphflume.measure.forces import solid_force
     case = make_case(solids=[dict(type="wall", x=[0.8, 0.9], z=[0.0, 0.7]),
                              dict(type="tank", x=[0.0, 1.0], z=[0.0, 0.8])],
                      fluid_regions=[dict(type="box", x=[0.0, 0.8], z=[0.0, 0.5])])

@@ -63,7 +63,7 @@ def test_hydrostatic_tank_issue_case(tmp_out, integrator):
     # time-mean over the settled second within 2 % of ρ g (d − z) at each, for the same
     # reason as the bottom pressure (the field is uniform in x, so a wall truncating the
     # support in x adds no bias)
-    from sphflume.gauges import read_gauges
+    from sphflume.measure.gauges import read_gauges
     names, d = read_gauges(tmp_out / "pressure.csv")
     settled = d[:, 0] >= 0.5
     for k, pr in enumerate(PROBES):

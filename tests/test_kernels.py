@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from sphflume import kernels
+from sphflume.physics import kernels
 
 H = 0.013  # any smoothing length [m]; the checks are scale-free
 KERNELS = sorted(kernels.KERNELS)
@@ -76,7 +76,7 @@ def test_tait_eos_consistency():
     # eq 3-31 and its inverse agree, the two sound-speed forms agree, and the e-form keeps
     # small pressures exact (1 Pa under B = 2.8e5 Pa: relative error < 1e-9 even though
     # (ρ/ρ0)^7 − 1 would lose half its digits)
-    from sphflume import eos
+    from sphflume.physics import eos
     rho0, c0, gamma = 1000.0, 20.0, 7.0
     b = eos.tait_b(rho0, c0, gamma)
     for p in (1.0, 1e3, 5e4, -2e3):

@@ -6,8 +6,8 @@ import pytest
 
 import sphflume
 from conftest import make_case
-from sphflume.case import CaseError
-from sphflume.output import read_series
+from sphflume.setup.case import CaseError
+from sphflume.io.output import read_series
 
 
 def test_velocity_profile_boxes_read_the_flow_they_hold(tmp_out):

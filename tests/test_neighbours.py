@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from sphflume.neighbours import REACH, CellList, Grid, brute_force_pairs, gather
+from sphflume.engine.neighbours import REACH, CellList, Grid, brute_force_pairs, gather
 
 
 def _cell_list_pairs(x, z, radius, grid):

@@ -3,9 +3,10 @@ import numpy as np
 import pytest
 
 from conftest import make_case
-from sphflume import eos, geometry, kernels
-from sphflume.case import case_from_dict
-from sphflume.structures import area, polygons
+from sphflume.physics import eos, kernels
+from sphflume.setup import geometry
+from sphflume.setup.case import case_from_dict
+from sphflume.setup.structures import area, polygons
 
 # Hsiao & Lin (2010) seawall as in ../shared/data/hsiao_lin_2010/GEOMETRY.txt
 HSIAO_LIN_SEAWALL = dict(type="seawall", toe=[13.6, 0.18], front_slope=0.30 / 0.076, crest_z=0.256,
@@ -80,7 +81,7 @@ def test_still_water_over_beach_and_seawall_builds():
      "does not stand on the mound crest"),
 ])
 def test_bad_structures_are_refused(solid, words):
-    from sphflume.case import CaseError
+    from sphflume.setup.case import CaseError
     raw = make_case().model_dump()
     raw.pop("source")
     raw["solids"] = [solid] + raw["solids"]

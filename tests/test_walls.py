@@ -8,10 +8,10 @@ import pytest
 
 import sphflume
 from conftest import make_case
-from sphflume.case import CaseError, case_from_dict
-from sphflume.forces import read_forces
-from sphflume.gauges import read_gauges
-from sphflume.loops import pressure_field
+from sphflume.setup.case import CaseError, case_from_dict
+from sphflume.measure.forces import read_forces
+from sphflume.measure.gauges import read_gauges
+from sphflume.engine.loops import pressure_field
 
 RHO_G = 1000.0 * 9.81
 SEAWALL = dict(type="seawall", toe=[13.6, 0.18], front_slope=0.30 / 0.076, crest_z=0.256,

@@ -4,8 +4,8 @@ import pytest
 
 import sphflume
 from conftest import make_case
-from sphflume.gauges import read_gauges
-from sphflume.wavemakers import goring
+from sphflume.measure.gauges import read_gauges
+from sphflume.setup.wavemakers import goring
 
 
 @pytest.mark.parametrize("theory", ["boussinesq", "rayleigh", "grimshaw"])
@@ -111,8 +111,8 @@ def test_board_moves_and_pushes_water(tmp_out):
 
 # ------------------------------------------------------------------ regular waves (Biesel)
 
-from sphflume.wavemakers import regular  # noqa: E402
-from sphflume.wavemakers.from_file import FileMotion, MotionFileError, read_motion  # noqa: E402
+from sphflume.setup.wavemakers import regular  # noqa: E402
+from sphflume.setup.wavemakers.from_file import FileMotion, MotionFileError, read_motion  # noqa: E402
 
 
 @pytest.mark.parametrize("T,h", [(0.8, 0.2), (1.5, 0.3), (3.0, 0.5), (1.0, 2.0)])
@@ -234,7 +234,7 @@ def test_gate_holds_then_releases(tmp_out, lift_speed):
 
 
 def test_missing_motion_file_is_a_case_error(tmp_path):
-    from sphflume.case import CaseError
+    from sphflume.setup.case import CaseError
     case = _flume(wavemakers=[dict(type="file_piston", x=0.0, z=[0.0, 0.4], file="absent.csv")])
     with pytest.raises(CaseError) as err:
         sphflume.Simulation(case, out_dir=tmp_path, progress=False)

@@ -4,10 +4,10 @@ import pytest
 
 import sphflume
 from conftest import make_case
-from sphflume.case import case_from_dict
-from sphflume.gauges import read_gauges
-from sphflume.geometry import MOVING
-from sphflume.wavemakers import goring
+from sphflume.setup.case import case_from_dict
+from sphflume.measure.gauges import read_gauges
+from sphflume.setup.geometry import MOVING
+from sphflume.setup.wavemakers import goring
 
 
 def test_a_board_on_a_bed_runs_on_into_it(tmp_out):

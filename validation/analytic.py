@@ -15,7 +15,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from conftest import make_case, fluid_pressure  # noqa: E402
 
 import sphflume  # noqa: E402
-from sphflume.analytic import ritter_front, stoker  # noqa: E402
+from sphflume.physics.analytic import ritter_front, stoker  # noqa: E402
 
 G = 9.81
 
@@ -40,7 +40,7 @@ def hydrostatic(dx, integrator="symplectic", t_end=1.5, t_avg=0.5):
     t0 = time.time()
     sim.run()
     s = np.array(s)
-    from sphflume.gauges import read_gauges
+    from sphflume.measure.gauges import read_gauges
     _, d = read_gauges("/tmp/val_hs/pressure.csv")
     late = d[:, 0] >= t_avg
     probe_ratio = {pr["name"]: round(float(d[late, k + 1].mean() / (1000 * G * (depth - pr["z"]))), 4)

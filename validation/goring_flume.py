@@ -11,10 +11,10 @@ import time
 import numpy as np
 
 import sphflume
-from sphflume.case import case_from_dict
+from sphflume.setup.case import case_from_dict
 from sphflume.cli import parse_overrides
-from sphflume.gauges import read_gauges
-from sphflume.wavemakers.goring import celerity, duration, stroke as analytic_stroke
+from sphflume.measure.gauges import read_gauges
+from sphflume.setup.wavemakers.goring import celerity, duration, stroke as analytic_stroke
 
 
 def main():

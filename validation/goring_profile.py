@@ -11,8 +11,8 @@ import time
 import numpy as np
 
 import sphflume
-from sphflume.case import case_from_dict
-from sphflume.gauges import read_gauges
+from sphflume.setup.case import case_from_dict
+from sphflume.measure.gauges import read_gauges
 
 
 def main():

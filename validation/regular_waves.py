@@ -16,10 +16,10 @@ import time
 import numpy as np
 
 import sphflume
-from sphflume.case import case_from_dict
+from sphflume.setup.case import case_from_dict
 from sphflume.cli import parse_overrides
-from sphflume.gauges import read_gauges
-from sphflume.wavemakers.regular import RegularPiston, transfer
+from sphflume.measure.gauges import read_gauges
+from sphflume.setup.wavemakers.regular import RegularPiston, transfer
 
 
 def period_for(kh, h, g=9.81):

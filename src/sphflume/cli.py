@@ -13,7 +13,7 @@ import argparse
 import ast
 import sys
 
-from .case import CaseError, builtin_cases, load_case
+from sphflume.setup.case import CaseError, builtin_cases, load_case
 
 
 def _value(text: str):
@@ -91,7 +91,7 @@ def main(argv=None) -> int:
             return _report(args.case, args.run_dir)
         case = load_case(args.case, parse_overrides(args.set), _variants(args))
         if args.command == "validate":
-            from . import experiments
+            from sphflume import experiments
             if experiments.get(case.name) is None:
                 print(f"error: {args.case}: not a laboratory case (validate: {', '.join(experiments.EXPERIMENTS)})",
                       file=sys.stderr)
@@ -105,11 +105,11 @@ def main(argv=None) -> int:
                 return rc
             return _report(case.name, args.out)
         if args.command == "check":
-            from . import eos, kernels
-            from .faces import check_faces
-            from .geometry import build_particles
+            from sphflume.physics import eos, kernels
+            from sphflume.setup.faces import check_faces
+            from sphflume.setup.geometry import build_particles
             check_faces(case)
-            from .simulation import speed_of_sound
+            from sphflume.simulation import speed_of_sound
             c0 = speed_of_sound(case)
             built = build_particles(case, kernels.get(case.scheme.kernel).SUPPORT,
                                     eos.tait_b(case.fluid.rho0, c0, case.fluid.gamma))
@@ -124,8 +124,8 @@ def main(argv=None) -> int:
 
 
 def _run(case, args) -> int:
-    from .simulation import Simulation
-    from .watch import Unstable
+    from sphflume.simulation import Simulation
+    from sphflume.engine.watch import Unstable
     if args.threads is not None and args.threads < 1:
         print(f"error: --threads: must be ≥ 1, got {args.threads}", file=sys.stderr)
         return 2
@@ -156,8 +156,9 @@ def _run(case, args) -> int:
 def _report(case_name: str, run_dir) -> int:
     from pathlib import Path
 
-    from . import experiments, report
-    from .results import Run
+    from sphflume import experiments
+    from sphflume.io import report
+    from sphflume.io.results import Run
     exp = experiments.get(case_name)
     if exp is None:
         print(f"error: {case_name}: not a laboratory case (report: {', '.join(experiments.EXPERIMENTS)})",

@@ -15,18 +15,21 @@ from typing import Callable
 import numba
 import numpy as np
 
-from . import __version__, eos, geometry, integrators, loops, mdbc, timestep, wavemakers
-from .case import Case, CaseError
-from .damping import DampingZones
-from .neighbours import CellList, Grid, gather
-from .faces import check_faces
-from .forces import ForceLog
-from .gauges import PressureProbes, WaveGauges
-from .overtopping import OvertoppingLog
-from .profiles import VelocityProfiles
-from .output import BoardLog, VtkWriter, read_pvd, read_vtu, write_json
-from .particles import ParticleSet
-from .watch import Unstable, Watch
+from sphflume import __version__
+from sphflume.physics import eos, mdbc, timestep
+from sphflume.setup import geometry, wavemakers
+from sphflume.engine import integrators, loops
+from sphflume.setup.case import Case, CaseError
+from sphflume.engine.damping import DampingZones
+from sphflume.engine.neighbours import CellList, Grid, gather
+from sphflume.setup.faces import check_faces
+from sphflume.measure.forces import ForceLog
+from sphflume.measure.gauges import PressureProbes, WaveGauges
+from sphflume.measure.overtopping import OvertoppingLog
+from sphflume.measure.profiles import VelocityProfiles
+from sphflume.io.output import BoardLog, VtkWriter, read_pvd, read_vtu, write_json
+from sphflume.engine.particles import ParticleSet
+from sphflume.engine.watch import Unstable, Watch
 
 
 @dataclass

@@ -1,8 +1,8 @@
 """Rows every laboratory report shares."""
 from __future__ import annotations
 
-from ..report import Row
-from ..results import Run
+from sphflume.io.report import Row
+from sphflume.io.results import Run
 
 
 def density_rows(run: Run) -> list[Row]:
@@ -27,7 +27,7 @@ def run_line(run: Run) -> str:
 
 def snapshot_figures(run: Run, figdir, instants, xlim, zlim, caption: str, outlines=()) -> list:
     """Snapshots of the frames nearest ``instants`` [s], coloured by velocity and by pressure."""
-    from ..report import Figure, plot_snapshots
+    from sphflume.io.report import Figure, plot_snapshots
     if not run.frames:
         return []
     frames = [run.frame_near(t) for t in instants]

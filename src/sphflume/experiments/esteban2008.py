@@ -6,9 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..report import Figure, Row, plot_series
-from ..results import Run, peak
-from .common import density_rows, run_line, snapshot_figures
+from sphflume.io.report import Figure, Row, plot_series
+from sphflume.io.results import Run, peak
+from sphflume.experiments.common import density_rows, run_line, snapshot_figures
 
 CASE = "esteban2008"
 TITLE = "Esteban et al. (2008) — dam-break bore onto a caisson"

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..report import Figure, Row, plot_series, plot_snapshots
-from ..results import Run, peak
-from .common import density_rows, run_line, snapshot_figures
+from sphflume.io.report import Figure, Row, plot_series, plot_snapshots
+from sphflume.io.results import Run, peak
+from sphflume.experiments.common import density_rows, run_line, snapshot_figures
 
 CASE = "hsiao_lin2010"
 TITLE = "Hsiao & Lin (2010) — solitary wave on a seawall"
@@ -39,8 +39,8 @@ def measured() -> dict[str, np.ndarray]:
 
 
 def _outlines(run: Run):
-    from ..case import case_from_dict
-    from ..structures import polygons
+    from sphflume.setup.case import case_from_dict
+    from sphflume.setup.structures import polygons
     raw = dict(run.info["case"])
     raw.pop("source", None)
     case = case_from_dict(raw)

@@ -8,10 +8,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..output import read_vtu
-from ..report import Figure, Row, plot_series
-from ..results import Run, peak
-from .common import density_rows, run_line, snapshot_figures
+from sphflume.io.output import read_vtu
+from sphflume.io.report import Figure, Row, plot_series
+from sphflume.io.results import Run, peak
+from sphflume.experiments.common import density_rows, run_line, snapshot_figures
 
 CASE = "ramsden1993"
 TITLE = "Ramsden (1993) — solitary wave, breaking, bore impact on a wall"

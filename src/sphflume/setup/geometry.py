@@ -11,9 +11,10 @@ import math
 
 import numpy as np
 
-from . import eos, walls, wavemakers
-from .case import Case, CaseError, FluidBox, FluidPolygon, StillWater, Tank
-from .structures import polygons
+from sphflume.physics import eos
+from sphflume.setup import walls, wavemakers
+from sphflume.setup.case import Case, CaseError, FluidBox, FluidPolygon, StillWater, Tank
+from sphflume.setup.structures import polygons
 
 FLUID = 0
 BOUNDARY = 1

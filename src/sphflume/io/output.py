@@ -13,7 +13,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 from pyevtk.hl import pointsToVTK
 
-from .loops import pressure_field
+from sphflume.engine.loops import pressure_field
 
 _VTK_TYPES = {"Float64": np.float64, "Float32": np.float32, "Int8": np.int8, "UInt8": np.uint8,
               "Int32": np.int32, "UInt32": np.uint32, "Int64": np.int64}

@@ -19,10 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .faces import face_of
-from .loops import pressure_field
-from .output import CsvLog, read_series
-from .sampling import bin_means
+from sphflume.setup.faces import face_of
+from sphflume.engine.loops import pressure_field
+from sphflume.io.output import CsvLog, read_series
+from sphflume.measure.sampling import bin_means
 
 
 def solid_force(sim, solid: int) -> tuple[float, float]:

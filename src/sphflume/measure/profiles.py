@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import CsvLog
-from .sampling import bin_means
+from sphflume.io.output import CsvLog
+from sphflume.measure.sampling import bin_means
 
 
 def box_means(x, z, u, w, x0, x1, edges):

@@ -5,7 +5,7 @@ acceleration on particle i per unit mass of neighbour j [m/s² per kg] as a tupl
 with dx = xᵢ − xⱼ, dv = vᵢ − vⱼ, ir2 = 1/(r² + η²) and fw the kernel gradient factor (∇ᵢW = fw·(dx, dz)).
 ``USES_SPS`` says whether the loop must also evaluate the sub-particle-scale stress.
 """
-from . import artificial, laminar, laminar_sps
+from sphflume.physics.viscosity import artificial, laminar, laminar_sps
 
 MODELS = {
     "artificial": artificial,

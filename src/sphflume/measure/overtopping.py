@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import CsvLog, read_series
+from sphflume.io.output import CsvLog, read_series
 
 
 class OvertoppingLog:

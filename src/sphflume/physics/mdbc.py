@@ -12,7 +12,7 @@ so the wall carries the fluid's own pressure field (hydrostatic: linear, hence e
 instead of DBC's continuity-driven density, which leaves a gap of about h and low pressure in
 the first fluid layer (thesis fig 5-7).
 """
-from .interpolation import first_order
+from sphflume.physics.interpolation import first_order
 
 #: Slip modes: the velocity a fixed boundary particle shows the fluid (viscous and continuity
 #: terms). WALL: the wall's own, zero (English et al. 2021). FREE_SLIP: the fluid velocity at

@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .case import Tank
-from .structures import polygons
+from sphflume.setup.case import Tank
+from sphflume.setup.structures import polygons
 
 EPS = 1e-6  # [m] probe distance off a surface for the buried test
 

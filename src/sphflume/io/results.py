@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import read_pvd, read_series, read_vtu
+from sphflume.io.output import read_pvd, read_series, read_vtu
 
 
 class Series:

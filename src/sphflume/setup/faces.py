@@ -15,8 +15,8 @@ import math
 
 import numpy as np
 
-from .case import Beach, CaissonOnMound, CaseError, Seawall, SolidBox, SolidPolygon, Tank, Wall
-from .structures import polygons
+from sphflume.setup.case import Beach, CaissonOnMound, CaseError, Seawall, SolidBox, SolidPolygon, Tank, Wall
+from sphflume.setup.structures import polygons
 
 
 class Face:
@@ -42,7 +42,7 @@ class Face:
 
 def _outward(a, b, poly) -> tuple[float, float]:
     """The normal of edge a → b that points out of the polygon."""
-    from .geometry import points_in_polygon
+    from sphflume.setup.geometry import points_in_polygon
     ex, ez = b[0] - a[0], b[1] - a[1]
     L = math.hypot(ex, ez)
     n = (ez / L, -ex / L)

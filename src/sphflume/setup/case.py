@@ -15,7 +15,7 @@ from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from . import diffusion, kernels, viscosity
+from sphflume.physics import diffusion, kernels, viscosity
 
 Pair = tuple[float, float]
 KernelName = Literal[tuple(kernels.KERNELS)]  # type: ignore[valid-type]

@@ -6,7 +6,7 @@ aᵢ += Σⱼ mⱼ (τᵢ/ρᵢ² + τⱼ/ρⱼ²)·∇ᵢWᵢⱼ.
 """
 import math
 
-from .laminar import pair  # noqa: F401  (the laminar part of eq 3-28 is eq 3-27)
+from sphflume.physics.viscosity.laminar import pair  # noqa: F401  (the laminar part of eq 3-28 is eq 3-27)
 
 USES_SPS = True
 

@@ -19,8 +19,8 @@ from functools import lru_cache
 import numba as nb
 import numpy as np
 
-from . import diffusion, eos, equations, interpolation, kernels, mdbc, viscosity
-from .neighbours import REACH as R
+from sphflume.physics import diffusion, eos, equations, interpolation, kernels, mdbc, viscosity
+from sphflume.engine.neighbours import REACH as R
 
 # fastmath without 'nnan'/'ninf': sums may be reassociated (neighbour order is arbitrary anyway)
 # and divisions by loop constants become multiplications, but NaN and infinity still propagate

@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .case import CaseError
-from .mdbc import WET_MIN
-from .output import CsvLog, read_series
+from sphflume.setup.case import CaseError
+from sphflume.physics.mdbc import WET_MIN
+from sphflume.io.output import CsvLog, read_series
 
 
 class WaveGauges:
@@ -73,7 +73,7 @@ class PressureProbes:
     """Pressure probes of a case, writing ``pressure.csv``: t [s], then p [Pa] at each probe."""
 
     def __init__(self, sim, probes, folder: Path):
-        from .faces import face_probe_points
+        from sphflume.setup.faces import face_probe_points
         self.names = [pr.name for pr in probes]
         px, pz = [pr.x for pr in probes], [pr.z for pr in probes]
         for k in range(len(sim.case.face_probes)):

@@ -10,7 +10,7 @@ every backend can compile them (``numba.njit`` now, ``numba.cuda.jit(device=True
 The thesis' other kernels (quadratic, quintic/Wendland 5, Gaussian) take their place here as
 further modules registered in ``KERNELS``.
 """
-from . import cubic_spline, wendland_c2
+from sphflume.physics.kernels import cubic_spline, wendland_c2
 
 KERNELS = {
     "cubic_spline": cubic_spline,

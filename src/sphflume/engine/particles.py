@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .neighbours import gather, gather_rows
+from sphflume.engine.neighbours import gather, gather_rows
 
 BASE_FIELDS = ("x", "z", "vx", "vz", "rho", "x_ref", "z_ref")
 

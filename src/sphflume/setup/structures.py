@@ -6,7 +6,7 @@ by ``geometry`` itself.
 """
 from __future__ import annotations
 
-from .case import Beach, CaissonOnMound, Seawall, SolidBox, SolidPolygon, Wall
+from sphflume.setup.case import Beach, CaissonOnMound, Seawall, SolidBox, SolidPolygon, Wall
 
 
 def _box(x0, x1, z0, z1):

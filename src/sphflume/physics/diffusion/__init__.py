@@ -5,7 +5,7 @@ fluid neighbour j to dρᵢ/dt [kg/m³/s]; dz = zᵢ − zⱼ, ir2 = 1/(r² + η
 fluid particles only (as DualSPHysics' DDT and DDT2): boundary particles are excluded.
 ``none`` is a null object whose term is zero, so the loop has no ``if enabled`` branch.
 """
-from . import fourtakas, molteni, none
+from sphflume.physics.diffusion import fourtakas, molteni, none
 
 MODELS = {
     "none": none,

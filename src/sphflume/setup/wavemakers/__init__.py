@@ -7,11 +7,11 @@ rad and rad/s) about its ``hinge``.
 """
 from pathlib import Path
 
-from .flap import Flap
-from .from_file import FileMotion, MotionFileError
-from .gate import Gate
-from .goring import GoringPiston
-from .regular import RegularPiston
+from sphflume.setup.wavemakers.flap import Flap
+from sphflume.setup.wavemakers.from_file import FileMotion, MotionFileError
+from sphflume.setup.wavemakers.gate import Gate
+from sphflume.setup.wavemakers.goring import GoringPiston
+from sphflume.setup.wavemakers.regular import RegularPiston
 
 
 def from_case(spec, g: float, case_source: str = ""):

@@ -1,0 +1,1 @@
+"""Physics formulas: small pure functions (kernels, equation of state, momentum and continuity terms, viscosity, density diffusion, time step, interpolation, mDBC extrapolation) that every backend compiles."""
