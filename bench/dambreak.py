@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 import sphflume
+from sphflume.engine.particles import FLUID
 
 
 def main():
@@ -39,7 +40,7 @@ def main():
 
     def record_front(s):
         p = s.particles
-        front.append((s.t, float(p.x[p.kind == 0].max())))
+        front.append((s.t, float(p.x[p.kind == FLUID].max())))
 
     sim.add_callback(record_front, 0.01)
     info = sim.run().info

@@ -20,22 +20,22 @@ a = ap.parse_args()
 case = sphflume.load_case(a.case, {"resolution.dx": a.dp})
 sim = sphflume.Simulation(case, out_dir="/tmp/prof", threads=a.threads, write_vtk=False, progress=False)
 for _ in range(20):  # compile, and let the column start moving
-    sim.integrator.step(sim)
-p, c, prm, r = sim.particles, sim.cells, sim.params, sim.rates
-keys = sim._keys_sorted
+    sim.model.integrator.step(sim)
+p, c, prm, r = sim.particles, sim.model.cells, sim.params, sim.model.rates
+keys = sim.model.keys_sorted
 T = {k: [] for k in ("sort", "reorder", "keys", "state", "interact", "update", "watch", "step")}
 for _ in range(a.repeats):
     t0 = time.perf_counter(); perm = c.sort(p.x, p.z); t1 = time.perf_counter()
     p.reorder(perm); t2 = time.perf_counter()
     gather(c.keys, perm, keys); t3 = time.perf_counter()
-    loops.state_pass(prm, p.rho, sim._pr2, sim._cs, sim._vol); t4 = time.perf_counter()
-    sim.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, sim._pr2, sim._cs, sim._vol, *sim._tau,
+    loops.state_pass(prm, p.rho, sim.model.pr2, sim.model.cs, sim.model.vol); t4 = time.perf_counter()
+    sim.model.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, sim.model.pr2, sim.model.cs, sim.model.vol, *sim.model.tau,
                        c.cell_start, keys, c.grid.ncx, r.ax, r.az, r.drho); t5 = time.perf_counter()
-    sim.watch.check(p, 0.0, 0, 1.0); t6 = time.perf_counter()
-    sim.integrator.step(sim); t7 = time.perf_counter()
+    sim.model.watch.check(p, 0.0, 0, 1.0); t6 = time.perf_counter()
+    sim.model.integrator.step(sim); t7 = time.perf_counter()
     for k, v in zip(T, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, 0.0, t6 - t5, t7 - t6)):
         T[k].append(v)
 print(f"{p.n} particles, {a.threads} threads; median ms:")
 for k, v in T.items():
     print(f"  {k:9s} {1e3 * np.median(v):8.3f}")
-print(f"  particle-steps/s (full step, {sim.integrator.evaluations_per_step} eval): {p.n / np.median(T['step']):.3g}")
+print(f"  particle-steps/s (full step, {sim.model.integrator.evaluations_per_step} eval): {p.n / np.median(T['step']):.3g}")

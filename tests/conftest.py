@@ -5,6 +5,7 @@ import pytest
 import sphflume
 from sphflume.setup.case import case_from_dict
 from sphflume.engine.loops import pressure_field
+from sphflume.engine.particles import FLUID
 
 
 def make_case(**sections):
@@ -24,7 +25,7 @@ def fluid_pressure(sim):
     p = sim.particles
     pr = np.empty(p.n)
     pressure_field(sim.params, p.rho, pr)
-    fl = p.kind == 0
+    fl = p.kind == FLUID
     return p.x[fl].copy(), p.z[fl].copy(), pr[fl]
 
 

@@ -1,9 +1,11 @@
 """Dam breaks against the shallow-water solutions of Stoker (wet bed) and Ritter (dry bed)."""
+import pytest
 import numpy as np
 
 import sphflume
 from conftest import make_case
 from sphflume.physics.analytic import ritter_front, stoker
+from sphflume.engine.particles import FLUID
 
 G = 9.81
 
@@ -11,7 +13,7 @@ G = 9.81
 def _surface(sim, width, x_max):
     """Top of the water [m] in columns of ``width``: highest fluid particle + dz/2."""
     p = sim.particles
-    fl = p.kind == 0
+    fl = p.kind == FLUID
     edges = np.arange(0.0, x_max + width, width)
     idx = np.clip(np.digitize(p.x[fl], edges) - 1, 0, edges.size - 2)
     top = np.zeros(edges.size - 1)
@@ -19,6 +21,7 @@ def _surface(sim, width, x_max):
     return 0.5 * (edges[1:] + edges[:-1]), top
 
 
+@pytest.mark.slow
 def test_wet_bed_dam_break_matches_stoker(tmp_out):
     # depth ratio d1/d0 = 0.3 (d0 = 0.15 m, d1 = 0.045 m, 20 particles deep upstream), gate at
     # x0 = 1 m in a 3 m flume. Exact: h_m = 0.5914 d0 = 0.0887 m, S = 0.937 √(g d0) = 1.137 m/s.
@@ -70,7 +73,7 @@ def test_dry_bed_front_never_ahead_of_ritter(tmp_out):
                      solids=[dict(type="tank", x=[0.0, 2.0], z=[0.0, 0.5])])
     sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
     rec = []
-    sim.add_callback(lambda s: rec.append((s.t, s.particles.x[s.particles.kind == 0].max())), 0.005)
+    sim.add_callback(lambda s: rec.append((s.t, s.particles.x[s.particles.kind == FLUID].max())), 0.005)
     sim.run()
     t, front = np.array(rec).T
     ritter = ritter_front(t, d0, G, x0)

@@ -8,6 +8,7 @@ import sphflume
 from conftest import make_case
 from sphflume.setup.case import CaseError
 from sphflume.engine.damping import factor
+from sphflume.engine.particles import FLUID
 
 
 def test_damping_factor_rises_as_the_square_of_the_distance_into_the_zone():
@@ -40,7 +41,7 @@ def test_flow_in_a_full_strength_zone_decays_at_the_zone_rate(tmp_out, integrato
     sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
     sim.run()
     p = sim.particles
-    mid = (p.kind == 0) & (np.abs(p.x - 2.0) < 0.2) & (p.z > 0.03)
+    mid = (p.kind == FLUID) & (np.abs(p.x - 2.0) < 0.2) & (p.z > 0.03)
     u = float(p.vx[mid].mean())
     assert u == pytest.approx(u0 * math.exp(-beta * sim.t), rel=5e-3)
     # uniform flow: no vertical motion appears

@@ -1,4 +1,5 @@
 """Forces on structures from the fluid's forces on their boundary particles."""
+import pytest
 import numpy as np
 
 import sphflume
@@ -6,6 +7,7 @@ from conftest import make_case
 from sphflume.measure.forces import read_forces
 
 
+@pytest.mark.slow
 def test_hydrostatic_force_on_a_wall_and_the_weight_on_the_tank(tmp_out):
     # still water d = 0.5 m between the tank's left wall and a vertical wall at x = 0.8 m
     # (dx = 0.01, c0 = 20√(gd)); time-means over the settled second t = 0.5…1.5 s.
@@ -39,18 +41,17 @@ def test_probe_resort_keeps_forces_with_their_particles(tmp_out):
     # probes re-sort the particles between steps; the rates the force probes read must move
     # with them. Scramble a consistent state (particles and rates by the same permutation),
     # let refresh() sort it back, and the force on each solid is unchanged (to round-off).
-    from sphflume.measure.forces import solid_force
     case = make_case(solids=[dict(type="wall", x=[0.8, 0.9], z=[0.0, 0.7]),
                              dict(type="tank", x=[0.0, 1.0], z=[0.0, 0.8])],
                      fluid_regions=[dict(type="box", x=[0.0, 0.8], z=[0.0, 0.5])])
     sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
-    sim.evaluate()
-    before = [solid_force(sim, k) for k in (0, 1)]
+    sim.model.evaluate()
+    before = [sim.model.solid_force(k) for k in (0, 1)]
     assert abs(before[0][0]) > 100.0  # the wall does carry a force (≈ ½ρgd² = 1226 N/m)
     perm = np.random.default_rng(1).permutation(sim.particles.n).astype(np.uint32)
     sim.particles.reorder(perm)
     for name in ("ax", "az", "drho"):
-        getattr(sim.rates, name)[:] = getattr(sim.rates, name)[perm]
-    sim.refresh()
-    after = [solid_force(sim, k) for k in (0, 1)]
+        getattr(sim.model.rates, name)[:] = getattr(sim.model.rates, name)[perm]
+    sim.model.refresh()
+    after = [sim.model.solid_force(k) for k in (0, 1)]
     np.testing.assert_allclose(after, before, rtol=1e-9)

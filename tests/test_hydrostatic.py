@@ -4,6 +4,7 @@ import pytest
 
 import sphflume
 from conftest import fluid_pressure, make_case
+from sphflume.engine.particles import FLUID
 
 RHO, G = 1000.0, 9.81
 
@@ -30,7 +31,7 @@ def _settle(tmp_out, depth, dx, t_end, t_avg, h_rule=None, **scheme):
         x, z, p = fluid_pressure(s)
         inner = z < depth - 3 * s.params.h  # the kernel is truncated near the free surface
         slope, p_bottom = np.polyfit(z[inner], p[inner], 1)
-        fl = s.particles.kind == 0
+        fl = s.particles.kind == FLUID
         v2 = s.particles.vx[fl] ** 2 + s.particles.vz[fl] ** 2
         cols = np.floor(x / dx).astype(int)
         tops = np.full(cols.max() + 1, -np.inf)
@@ -48,6 +49,7 @@ def _settle(tmp_out, depth, dx, t_end, t_avg, h_rule=None, **scheme):
 # the lattice moment of Wendland at h = √2·dx and Δρ/ρ ≈ g d/c0² = 0.25 % at c0 = 20√(gd):
 # the water settles about 1.3 % above ρ g d and rings (acoustically, ±1 %) about that level,
 # so the *time-mean* bottom pressure over the settled second is what is held to 2 %.
+@pytest.mark.slow
 @pytest.mark.parametrize("integrator", ["symplectic", "verlet"])
 def test_hydrostatic_tank_issue_case(tmp_out, integrator):
     depth, dx = 0.5, 0.01
@@ -86,6 +88,7 @@ OPTIONS = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", list(OPTIONS))
 def test_hydrostatic_every_option(tmp_out, name):
     # coarse (dx = 0.02, 25 layers of water) so that every option is covered in CI time;

@@ -8,6 +8,7 @@ import sphflume
 from conftest import make_case
 from sphflume.setup.case import CaseError
 from sphflume.io.output import read_series
+from sphflume.engine.particles import MOVING
 
 
 def test_velocity_profile_boxes_read_the_flow_they_hold(tmp_out):
@@ -72,7 +73,7 @@ def test_flap_turns_about_its_hinge(tmp_path):
     sim = sphflume.Simulation(case, out_dir=tmp_path / "out", write_vtk=False, progress=False)
     sim.run()
     p = sim.particles
-    b = p.kind == 2
+    b = p.kind == MOVING
     x0, z0 = p.row("x_ref")[b], p.row("z_ref")[b]
     x, z = p.x[b], p.z[b]
     np.testing.assert_allclose(np.hypot(x, z), np.hypot(x0, z0), atol=1e-9)

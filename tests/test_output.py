@@ -6,6 +6,7 @@ import numpy as np
 import sphflume
 from conftest import make_case
 from sphflume.cli import main
+from sphflume.engine.particles import FLUID
 
 
 def test_frames_run_json_and_mass(tmp_out):
@@ -24,9 +25,9 @@ def test_frames_run_json_and_mass(tmp_out):
     # the frame holds the case's particles in their original order
     np.testing.assert_array_equal(first["points"][:, 0], x0)
     assert set(first) >= {"points", "velocity", "density", "pressure", "type", "id"}
-    assert (first["type"] == 0).sum() == n_f
+    assert (first["type"] == FLUID).sum() == n_f
     # initial pressure is hydrostatic: p = ρ0 g (0.5 − z) at the particle centres, to 0.1 %
-    fl = first["type"] == 0
+    fl = first["type"] == FLUID
     p_exact = 1000 * 9.81 * (0.5 - first["points"][fl, 2])
     assert np.allclose(first["pressure"][fl], p_exact, rtol=1e-3, atol=1.0)
     info = json.loads((tmp_out / "run.json").read_text())
@@ -39,7 +40,7 @@ def test_frames_run_json_and_mass(tmp_out):
     # mass is carried by particles that are never created or destroyed: exactly conserved,
     # and every original particle is still present exactly once after all the reorders
     last = res.frame(-1)
-    assert (last["type"] == 0).sum() * sim.params.mass == mass
+    assert (last["type"] == FLUID).sum() * sim.params.mass == mass
     np.testing.assert_array_equal(np.sort(last["id"]), np.arange(sim.particles.n))
 
 

@@ -6,7 +6,6 @@ from conftest import make_case
 from sphflume.physics import eos, kernels
 from sphflume.setup import geometry
 from sphflume.setup.case import case_from_dict
-from sphflume.setup.structures import area, polygons
 
 # Hsiao & Lin (2010) seawall as in ../shared/data/hsiao_lin_2010/GEOMETRY.txt
 HSIAO_LIN_SEAWALL = dict(type="seawall", toe=[13.6, 0.18], front_slope=0.30 / 0.076, crest_z=0.256,
@@ -17,14 +16,14 @@ def test_hsiao_lin_seawall_vertices():
     case = make_case(domain=dict(x=[0.0, 15.0], z=[0.0, 0.6]), solids=[HSIAO_LIN_SEAWALL,
                      dict(type="tank", x=[0.0, 15.0], z=[0.0, 0.6])],
                      fluid_regions=[dict(type="box", x=[1.0, 2.0], z=[0.0, 0.2])])
-    (poly,) = polygons(case.solids[0])
+    (poly,) = case.solids[0].polygons()
     got = {(round(x, 6), round(z, 6)) for x, z in poly}
     # toe, top of the front face, end of the crest, foot of the back face, and the base corner
     assert got == {(13.6, 0.18), (13.9, 0.256), (13.948, 0.256), (14.045, 0.202), (14.045, 0.18)}
     # area by hand: front triangle ½·0.3·0.076 + crest strip 0.048·0.076 + back part
     # (a trapezoid 0.097 wide between heights 0.076 and 0.022 above the toe level)
     expected = 0.5 * 0.3 * 0.076 + 0.048 * 0.076 + 0.5 * 0.097 * (0.076 + 0.022)
-    assert area(case.solids[0]) == pytest.approx(expected, rel=1e-12)
+    assert case.solids[0].area() == pytest.approx(expected, rel=1e-12)
 
 
 def test_beach_and_caisson_areas():
@@ -39,9 +38,9 @@ def test_beach_and_caisson_areas():
     raw["fluid_regions"] = [dict(type="box", x=[0.2, 1.0], z=[0.0, 0.3])]
     c = case_from_dict(raw)
     # beach: ∫(profile − base) = ½·8·0.4 + 2·0.4 + 10·0.1 (the slab below z = 0)
-    assert area(c.solids[0]) == pytest.approx(0.5 * 8 * 0.4 + 2 * 0.4 + 10 * 0.1, rel=1e-12)
+    assert c.solids[0].area() == pytest.approx(0.5 * 8 * 0.4 + 2 * 0.4 + 10 * 0.1, rel=1e-12)
     # mound trapezoid (crest 0.5, base 0.5 + 0.2 + 0.15) × 0.1 / 2 plus the caisson 0.3 × 0.25
-    assert area(c.solids[1]) == pytest.approx(0.5 * (0.5 + 0.85) * 0.1 + 0.3 * 0.25, rel=1e-12)
+    assert c.solids[1].area() == pytest.approx(0.5 * (0.5 + 0.85) * 0.1 + 0.3 * 0.25, rel=1e-12)
 
 
 def test_still_water_over_beach_and_seawall_builds():

@@ -12,6 +12,7 @@ from sphflume.setup.case import CaseError, case_from_dict
 from sphflume.measure.forces import read_forces
 from sphflume.measure.gauges import read_gauges
 from sphflume.engine.loops import pressure_field
+from sphflume.engine.particles import FIXED, FLUID
 
 RHO_G = 1000.0 * 9.81
 SEAWALL = dict(type="seawall", toe=[13.6, 0.18], front_slope=0.30 / 0.076, crest_z=0.256,
@@ -44,21 +45,21 @@ def test_ghost_nodes_mirror_through_the_exposed_surface():
     gx, gz = p.row("ghost_x"), p.row("ghost_z")
     dx = 0.005
     # behind the tank's left wall (x = 13.0), above the beach: mirrored straight across
-    left = (p.kind == 1) & (np.abs(p.x - (13.0 - 0.5 * dx)) < 1e-9) & (p.z > 0.2)
+    left = (p.kind == FIXED) & (np.abs(p.x - (13.0 - 0.5 * dx)) < 1e-9) & (p.z > 0.2)
     assert left.sum() > 10
     np.testing.assert_allclose(gx[left], dx, atol=1e-9)
     np.testing.assert_allclose(gz[left], 0.0, atol=1e-9)
     # under the 1:4 front face: along its normal (−sin φ, cos φ), twice the distance to it
     phi = math.atan(0.076 / 0.30)
-    face = (p.kind == 1) & (p.x > 13.65) & (p.x < 13.8) & (p.z > 0.18 + (p.x - 13.6) * 0.076 / 0.3 - 0.004)
+    face = (p.kind == FIXED) & (p.x > 13.65) & (p.x < 13.8) & (p.z > 0.18 + (p.x - 13.6) * 0.076 / 0.3 - 0.004)
     assert face.sum() > 10
     dist = ((p.x[face] - 13.6) * -math.sin(phi) + (p.z[face] - 0.18) * math.cos(phi))  # < 0: inside
     np.testing.assert_allclose(gx[face], 2 * -dist * -math.sin(phi), atol=1e-4 * dx + 0.1 * dx)
     np.testing.assert_allclose(gz[face], 2 * -dist * math.cos(phi), atol=0.1 * dx)
     # every boundary particle within the kernel support of the water has a ghost in the water
     # (the corner of the tank wall and the beach, where both surfaces are partly buried, included)
-    fl = p.kind == 0
-    near = (p.kind != 0) & (np.min(np.hypot(p.x[:, None] - p.x[fl][None, ::7], p.z[:, None] - p.z[fl][None, ::7]),
+    fl = p.kind == FLUID
+    near = (p.kind != FLUID) & (np.min(np.hypot(p.x[:, None] - p.x[fl][None, ::7], p.z[:, None] - p.z[fl][None, ::7]),
                                    axis=1) < sim.params.h)
     assert (np.hypot(gx[near], gz[near]) > 0).all()
 
@@ -69,15 +70,15 @@ def test_mdbc_wall_density_is_the_fluid_field_extrapolated():
     # lattice's kernel moment and the Tait curvature over 3 layers
     case = _seawall_case("mdbc")
     sim = sphflume.Simulation(case, write_vtk=False, progress=False)
-    sim.evaluate()
+    sim.model.evaluate()
     p = sim.particles
     pr = np.empty(p.n)
     pressure_field(sim.params, p.rho, pr)
     gx, gz = p.row("ghost_x"), p.row("ghost_z")
-    fl = p.kind == 0
+    fl = p.kind == FLUID
     # boundary particles within h of the water whose ghost lies well under the surface
     d = np.min(np.hypot(p.x[:, None] - p.x[fl][None, ::3], p.z[:, None] - p.z[fl][None, ::3]), axis=1)
-    wet = (p.kind != 0) & (d < sim.params.h) & (p.z + gz < 0.225) & (p.x > 13.0)
+    wet = (p.kind != FLUID) & (d < sim.params.h) & (p.z + gz < 0.225) & (p.x > 13.0)
     assert wet.sum() > 100
     hyd = RHO_G * (0.24 - p.z[wet])
     assert np.max(np.abs(pr[wet] - hyd)) < 0.005 * RHO_G * 0.09
@@ -104,6 +105,7 @@ def _hydrostatic_face():
     return RHO_G * (0.24 - z), Fn * math.sin(phi), -Fn * math.cos(phi), phi
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("bc", ["mdbc", "dbc"])
 def test_still_water_pressure_on_the_seawall_face(seawall_runs, bc):
     # time-mean over t = 0.3…0.6 s, dx = 5 mm, probes on the face itself (offset 0), depths
@@ -157,6 +159,7 @@ def test_face_errors_name_the_key():
                             write_vtk=False, progress=False)
 
 
+@pytest.mark.slow
 def test_mdbc_vertical_wall_force_and_weight(tmp_out):
     # the issue-2 wall test with mDBC (dx = 0.02): ½ρgd² within 2 %, weight within 1 %
     # (measured 1.001 and 0.994: the bed particles under the wall's foot stand for its corner)

@@ -8,6 +8,7 @@ import pytest
 import sphflume
 from conftest import make_case
 from sphflume.cli import main
+from sphflume.engine.particles import FLUID
 
 
 def _run_expect_unstable(case, tmp_out):
@@ -32,7 +33,7 @@ def test_fluid_leaving_the_domain(tmp_out):
     err, info, sim = _run_expect_unstable(case, tmp_out)
     d = err.details
     assert d["reason"] == "fluid particle left the domain" and d["kind"] == "fluid"
-    assert d["z"] > 0.8 + sim.layers * 0.02 and 0.05 < d["t"] < 0.15
+    assert d["z"] > 0.8 + sim.model.layers * 0.02 and 0.05 < d["t"] < 0.15
     assert f"particle {d['particle']}" in err.diagnosis and "(x, z)" in err.diagnosis
 
 
@@ -43,13 +44,13 @@ def test_water_inside_the_wall_band_has_not_left(tmp_out):
     case = make_case(domain=dict(x=[0.0, 1.007], z=[0.0, 0.8]),
                      solids=[dict(type="tank", x=[0.0, 1.007], z=[0.0, 0.8])])
     sim = sphflume.Simulation(case, out_dir=tmp_out, progress=False)
-    p, band = sim.particles, sim.layers * 0.02
-    i = int(np.flatnonzero(p.kind == 0)[np.argmax(p.x[p.kind == 0])])
+    p, band = sim.particles, sim.model.layers * 0.02
+    i = int(np.flatnonzero(p.kind == FLUID)[np.argmax(p.x[p.kind == FLUID])])
     p.x[i] = 1.007 + 0.5 * 0.02
-    sim.watch.check(p, 0.0, 0, 1.0)  # in the wall's band: no stop
+    sim.model.watch.check(p, 0.0, 0, 1.0)  # in the wall's band: no stop
     p.x[i] = 1.007 + band + 0.001
     with pytest.raises(sphflume.Unstable, match="left the domain"):
-        sim.watch.check(p, 0.0, 0, 1.0)
+        sim.model.watch.check(p, 0.0, 0, 1.0)
 
 
 def test_density_out_of_band(tmp_out):

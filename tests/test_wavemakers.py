@@ -6,6 +6,7 @@ import sphflume
 from conftest import make_case
 from sphflume.measure.gauges import read_gauges
 from sphflume.setup.wavemakers import goring
+from sphflume.engine.particles import FLUID, MOVING
 
 
 @pytest.mark.parametrize("theory", ["boussinesq", "rayleigh", "grimshaw"])
@@ -94,8 +95,8 @@ def test_board_moves_and_pushes_water(tmp_out):
     sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
     x0 = sim.particles.in_original_order("x")
     res = sim.run()
-    law = sim.boards[0]
-    moving = sim.particles.kind == 2
+    law = sim.model.boards[0]
+    moving = sim.particles.kind == MOVING
     disp = sim.particles.x[moving] - sim.particles.row("x_ref")[moving]
     assert np.allclose(disp, law.displacement(sim.t), atol=1e-12)
     assert np.allclose(sim.particles.vx[moving], law.velocity(sim.t), atol=1e-12)
@@ -184,7 +185,7 @@ def test_board_follows_motion_file(tmp_path):
     sim = sphflume.Simulation(sphflume.load_case(case_file), out_dir=tmp_path / "o", write_vtk=False,
                               progress=False)
     sim.run()
-    moving = sim.particles.kind == 2
+    moving = sim.particles.kind == MOVING
     assert np.allclose(sim.particles.x[moving] - sim.particles.row("x_ref")[moving], 0.1 * sim.t, atol=1e-9)
 
 
@@ -222,12 +223,12 @@ def test_gate_holds_then_releases(tmp_out, lift_speed):
                      gates=[dict(x=[0.3, 0.36], z=[0.0, 0.4], open_at=0.2, lift_speed=lift_speed)])
     sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
     front = []
-    sim.add_callback(lambda s: front.append((s.t, s.particles.x[s.particles.kind == 0].max())), 0.01)
+    sim.add_callback(lambda s: front.append((s.t, s.particles.x[s.particles.kind == FLUID].max())), 0.01)
     sim.run()
     t, f = np.array(front).T
     assert f[t < 0.2].max() < 0.3 + 0.02
     assert f[-1] > 0.3 + 0.1
-    gate = sim.particles.kind == 2
+    gate = sim.particles.kind == MOVING
     lift = sim.particles.z[gate] - sim.particles.row("z_ref")[gate]
     expected = 1.0e3 if lift_speed is None else lift_speed * (sim.t - 0.2)
     assert np.allclose(lift, expected)

@@ -6,8 +6,9 @@ import sphflume
 from conftest import make_case
 from sphflume.setup.case import case_from_dict
 from sphflume.measure.gauges import read_gauges
-from sphflume.setup.geometry import MOVING
+from sphflume.engine.particles import MOVING
 from sphflume.setup.wavemakers import goring
+from sphflume.engine.particles import FIXED
 
 
 def test_a_board_on_a_bed_runs_on_into_it(tmp_out):
@@ -21,7 +22,7 @@ def test_a_board_on_a_bed_runs_on_into_it(tmp_out):
                          wavemakers=[dict(type="goring_piston", x=0.0, z=[z0, 0.5], wave_height=0.03, depth=0.3)])
         sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
         p = sim.particles
-        return np.unique(np.round(p.z[p.kind == MOVING], 9)), sim.layers
+        return np.unique(np.round(p.z[p.kind == MOVING], 9)), sim.model.layers
 
     zb, layers = board_rows(0.0)
     assert zb.min() == pytest.approx(0.01 - layers * 0.02)  # `layers` rows below the bed's surface
@@ -40,13 +41,13 @@ def test_a_retreating_board_leaves_the_bed_whole_where_it_uncovers_it(tmp_out):
                      wavemakers=[dict(type="regular_piston", x=0.2, z=[0.0, 0.5], wave_height=0.06, period=2.0,
                                       depth=0.3)])
     sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
-    half = 0.5 * sim.boards[0].stroke
+    half = 0.5 * sim.model.boards[0].stroke
     assert half > 2 * dx  # the swing spans bed columns
     p = sim.particles
-    bed = (p.kind == 1) & (p.z < 0)
+    bed = (p.kind == FIXED) & (p.z < 0)
     board = (p.kind == MOVING) & (p.z < 0)
     swept = lambda m: m & (p.x > 0.2 - half + 1e-9) & (p.x < 0.2)  # noqa: E731
-    behind = lambda m: m & (p.x < 0.2 - half - 1e-9) & (p.x > 0.2 - sim.layers * dx)  # noqa: E731
+    behind = lambda m: m & (p.x < 0.2 - half - 1e-9) & (p.x > 0.2 - sim.model.layers * dx)  # noqa: E731
     assert swept(bed).sum() == swept(board).sum() > 0   # bed kept where the board uncovers it
     assert behind(bed).sum() == 0 < behind(board).sum()  # the skirt alone where it never does
 
@@ -79,6 +80,7 @@ def _goring_flume(H_over_h, dx, reach, scheme, out, theory="boussinesq", near=2,
     return H, C, crests
 
 
+@pytest.mark.slow
 def test_goring_solitary_wave_keeps_its_height_and_speed(tmp_out):
     # H/h = 0.3 in h = 0.2 m, 20 particles over the depth, h = 2dx, mDBC with free-slip walls:
     # the crest 10 depths beyond the stroke within 2 % of H (the bound; measured −1.4 %,
@@ -93,6 +95,7 @@ def test_goring_solitary_wave_keeps_its_height_and_speed(tmp_out):
     assert abs(speed / C - 1) < 0.02, speed / C
 
 
+@pytest.mark.slow
 def test_grimshaw_profile_keeps_a_steep_wave_down_the_flume(tmp_out):
     # the three bounds at H/h = 0.5, with the board pushing Grimshaw's third-order
     # profile and h = 2.5dx (20 particles over the depth, mDBC free-slip): the crest 10 depths

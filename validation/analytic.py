@@ -16,6 +16,7 @@ from conftest import make_case, fluid_pressure  # noqa: E402
 
 import sphflume  # noqa: E402
 from sphflume.physics.analytic import ritter_front, stoker  # noqa: E402
+from sphflume.engine.particles import FLUID
 
 G = 9.81
 
@@ -66,7 +67,7 @@ def stoker_check(dx, d0=0.15, d1=0.045, x0=1.0, t_end=1.0):
         if s.t < 0.5 - 1e-9:
             return
         p = s.particles
-        fl = p.kind == 0
+        fl = p.kind == FLUID
         edges = np.arange(0.0, 3.0 + dx, dx)
         idx = np.clip(np.digitize(p.x[fl], edges) - 1, 0, edges.size - 2)
         top = np.zeros(edges.size - 1)
@@ -96,7 +97,7 @@ def ritter_check(dx, d0=0.3, x0=0.3, t_end=0.5):
                      solids=[dict(type="tank", x=[0.0, 2.0], z=[0.0, 0.5])])
     sim = sphflume.Simulation(case, out_dir="/tmp/val_ri", write_vtk=False, progress=False)
     rec = []
-    sim.add_callback(lambda s: rec.append((s.t, s.particles.x[s.particles.kind == 0].max())), 0.005)
+    sim.add_callback(lambda s: rec.append((s.t, s.particles.x[s.particles.kind == FLUID].max())), 0.005)
     sim.run()
     t, f = np.array(rec).T
     r = ritter_front(t, d0, G, x0)

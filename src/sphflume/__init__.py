@@ -12,6 +12,7 @@ __version__ = "0.1.0"
 from sphflume.setup.case import Case, CaseError, builtin_cases, load_case  # noqa: E402
 from sphflume.simulation import RunResult, Simulation, read_results  # noqa: E402
 from sphflume.engine.watch import Unstable  # noqa: E402
+from sphflume.engine.model import Model  # noqa: E402
 
 __all__ = ["Case", "CaseError", "builtin_cases", "load_case", "Simulation", "RunResult",
-           "read_results", "Unstable", "__version__"]
+           "read_results", "Unstable", "Model", "__version__"]

@@ -109,7 +109,7 @@ def main(argv=None) -> int:
             from sphflume.setup.faces import check_faces
             from sphflume.setup.geometry import build_particles
             check_faces(case)
-            from sphflume.simulation import speed_of_sound
+            from sphflume.engine.model import speed_of_sound
             c0 = speed_of_sound(case)
             built = build_particles(case, kernels.get(case.scheme.kernel).SUPPORT,
                                     eos.tait_b(case.fluid.rho0, c0, case.fluid.gamma))
@@ -140,7 +140,7 @@ def _run(case, args) -> int:
         return 2
     p = sim.particles
     print(f"{case.name}: {p.n_fluid} fluid + {p.n_boundary} boundary particles, h = {sim.params.h:.4g} m, "
-          f"c0 = {sim.c0:.4g} m/s, {case.scheme.integrator}, {sim.threads} thread(s), to t = {sim.end_time} s")
+          f"c0 = {sim.model.c0:.4g} m/s, {case.scheme.integrator}, {sim.threads} thread(s), to t = {sim.end_time} s")
     try:
         res = sim.run()
     except Unstable as err:

@@ -1,5 +1,11 @@
-"""The simulation: a validated case, its particles, the compiled loops, the integrator, and the
-callbacks (writers, probes) that run on a schedule. ``Simulation(case).run()`` is the whole API.
+"""The driver: time, the sampling schedules, the measurements and writers, callbacks, the
+progress bar and the run summary, around a :class:`~sphflume.engine.model.Model`.
+
+``Simulation(case).run()`` is the whole API. Every sampling instant (k × interval of each
+measurement, callback and frame writer, and the end time) is landed on exactly: the step that
+would pass it is shortened to end there (or, where it would overshoot by less than a step, two
+equal steps are taken), as Oceananigans' schedules do. All that is due at one instant shares
+one model refresh.
 """
 from __future__ import annotations
 
@@ -15,49 +21,57 @@ from typing import Callable
 import numba
 import numpy as np
 
-from sphflume import __version__
-from sphflume.physics import eos, mdbc, timestep
-from sphflume.setup import geometry, wavemakers
-from sphflume.engine import integrators, loops
-from sphflume.setup.case import Case, CaseError
-from sphflume.engine.damping import DampingZones
-from sphflume.engine.neighbours import CellList, Grid, gather
+from sphflume import __version__, measure
+from sphflume.engine.model import Model
+from sphflume.engine.watch import Unstable
+from sphflume.io.output import write_json
+from sphflume.io.results import Run
+from sphflume.setup.case import Case
 from sphflume.setup.faces import check_faces
-from sphflume.measure.forces import ForceLog
-from sphflume.measure.gauges import PressureProbes, WaveGauges
-from sphflume.measure.overtopping import OvertoppingLog
-from sphflume.measure.profiles import VelocityProfiles
-from sphflume.io.output import BoardLog, VtkWriter, read_pvd, read_vtu, write_json
-from sphflume.engine.particles import ParticleSet
-from sphflume.engine.watch import Unstable, Watch
 
-
-@dataclass
-class Rates:
-    """Rates of the last force evaluation: acceleration [m/s²], dρ/dt [kg/m³/s]."""
-    ax: np.ndarray
-    az: np.ndarray
-    drho: np.ndarray
-    a2max: float = 0.0
-    dt_cv: float = math.inf
+#: Two instants closer than this [s] are one instant (k·0.01 and j·0.025 differ in the last bit).
+SAME_INSTANT = 1e-9
 
 
 @dataclass
 class Callback:
-    """``fn(sim)`` called every ``interval`` seconds of physical time (and at t = 0)."""
+    """``fn(sim)`` called at t = 0 and every ``interval`` seconds of physical time."""
     fn: Callable
     interval: float
-    next_t: float = 0.0
+    name: str = "callback"
+    needs_refresh: bool = False
+
+    def sample(self, sim, t):
+        self.fn(sim)
 
 
-def speed_of_sound(case: Case) -> float:
-    """c0 [m/s]: given, or coef_sound·√(g·H) (eq 3-33)."""
-    if case.eos.c0 is not None:
-        return case.eos.c0
-    if case.fluid.gravity <= 0:
-        raise CaseError(case.source, "eos.coef_sound", "needs gravity > 0 (c0 = coef·√(gH)); give eos.c0 instead")
-    depth = case.eos.depth if case.eos.depth is not None else geometry.fluid_depth(case)
-    return case.eos.coef_sound * math.sqrt(case.fluid.gravity * depth)
+@dataclass
+class Schedule:
+    """Items due every ``interval`` [s], at k·interval exactly (no drift)."""
+    interval: float
+    items: list = field(default_factory=list)
+    k: int = 0
+
+    @property
+    def next_t(self) -> float:
+        return self.k * self.interval
+
+    def passed(self, t: float) -> None:
+        while self.next_t <= t + SAME_INSTANT:
+            self.k += 1
+
+
+def landing_rule(gap: float) -> Callable[[float], float]:
+    """The step [s] to take, from the CFL step, with ``gap`` [s] left to the next instant:
+    the gap itself if the CFL step reaches it, half the gap if the CFL step would leave less
+    than itself to go (no sliver of a step), else the CFL step."""
+    def clip(dt_cfl: float) -> float:
+        if dt_cfl >= gap:
+            return gap
+        if dt_cfl > 0.5 * gap:
+            return 0.5 * gap
+        return dt_cfl
+    return clip
 
 
 class Simulation:
@@ -65,11 +79,13 @@ class Simulation:
 
     Parameters: ``case`` (validated), ``out_dir`` (default: the case's output folder),
     ``end_time`` [s] (default: the case's), ``threads`` (default: all cores),
-    ``write_vtk`` (default: the case's ``output.vtk``), ``progress`` (None: when on a terminal).
+    ``write_vtk`` (default: the case's ``output.vtk``), ``progress`` (None: when on a terminal),
+    ``measurements`` (False: none of the case's measurements, for timing the bare model).
     """
 
     def __init__(self, case: Case, out_dir: str | Path | None = None, end_time: float | None = None,
-                 threads: int | None = None, write_vtk: bool | None = None, progress: bool | None = None):
+                 threads: int | None = None, write_vtk: bool | None = None, progress: bool | None = None,
+                 measurements: bool = True):
         self.case = case
         if threads is not None:
             if not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
@@ -81,221 +97,98 @@ class Simulation:
             raise ValueError(f"end time must be > 0 s, got {self.end_time}")
         self.out_dir = Path(out_dir if out_dir is not None else case.output.folder)
         self.write_vtk = case.output.vtk if write_vtk is None else write_vtk
+        self.with_measurements = measurements
         self.progress = progress
-
-        sch, fl, res = case.scheme, case.fluid, case.resolution
         check_faces(case)  # a probe on a face that does not exist fails here, before any work
-        self.loops = loops.build(sch.kernel, sch.viscosity, sch.density_diffusion)
-        self.c0 = speed_of_sound(case)
-        b = eos.tait_b(fl.rho0, self.c0, fl.gamma)
-        built = geometry.build_particles(case, self.loops.support, b)
-        self.layers = built["layers"]
-        dtype = np.float32 if sch.precision == "float32" else np.float64
-        self.integrator = integrators.get(sch)
-        self.mdbc = sch.boundary == "mdbc"
-        self._slip = mdbc.SLIP_MODES[sch.wall_velocity]
-        ghost_rows = ("ghost_x", "ghost_z") if self.mdbc else ()
-        self.particles = ParticleSet(built["x"], built["z"], built["vx"], built["vz"], built["rho"],
-                                     built["kind"], built["body"], built["solid"], dtype,
-                                     self.integrator.extra_fields + ghost_rows)
-        for name in ghost_rows:  # offsets to the ghost nodes travel with their particles
-            self.particles.row(name)[:] = built[name]
-        laws = []
-        for k, spec in enumerate([*case.wavemakers, *case.gates]):
-            try:
-                laws.append(wavemakers.from_case(spec, fl.gravity, case.source))
-            except wavemakers.MotionFileError as err:
-                raise CaseError(case.source, f"wavemakers[{k}].file", str(err)) from None
-        self.boards = [law for law, _ in laws]
-        self._board_axis = [axis for _, axis in laws]
-        nb_ = max(1, len(self.boards))
-        # rows: disp_x, disp_z, vel_x, vel_z, theta, omega, hinge_x, hinge_z (rigid motions)
-        self._board_motion = np.zeros((8, nb_))
-        self.integrator.init_state(self.particles)
-        self.damping = DampingZones(case.damping, self.integrator.velocity_rows) if case.damping else None
-        h = res.h
-        self.params = loops.Params(
-            h=h, mass=fl.rho0 * res.dx * res.spacing_z, rho0=fl.rho0, b=b, gamma=fl.gamma,
-            c0=self.c0, g=fl.gravity, alpha=sch.alpha_value, nu=fl.nu, eta2=0.01 * h * h,
-            delta=sch.delta_value if sch.density_diffusion != "none" else 0.0,
-            cs_sps=sch.smagorinsky, ci_sps=sch.blending, dp=min(res.dx, res.spacing_z),
-            r2max=(self.loops.support * h) ** 2)
-        p = self.particles
-        (x0, x1), (z0, z1) = case.domain.x, case.domain.z
-        grid = Grid.covering(min(x0, p.x.min()), max(x1, p.x.max()), min(z0, p.z.min()),
-                             max(z1, p.z.max()), self.loops.support * h)
-        self.cells = CellList(grid, p.n)
-        n = p.n
-        self.rates = Rates(np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(n, dtype))
-        self._pr2 = np.zeros(n, dtype)
-        self._cs = np.zeros(n, dtype)
-        self._vol = np.zeros(n, dtype)
-        m = n if self.loops.uses_sps else 1
-        self._tau = [np.zeros(m, dtype) for _ in range(3)]
-        self._keys_sorted = np.empty(n, np.uint32)
-        self.dt_cfl0 = sch.cfl * h / self.c0
-        st = case.stability
-        # a fluid particle has left only once it is past the boundary band: a wall that is not on
-        # a lattice line has its first layer up to dx beyond the domain edge, and water next to
-        # it may drift past the edge without going through anything
-        band = self.layers * max(res.dx, res.spacing_z)
-        self.watch = Watch(x0 - band, x1 + band, z0 - band, z1 + band, st.rho_min * fl.rho0, st.rho_max * fl.rho0,
-                           st.dt_min if st.dt_min is not None else 1e-3 * self.dt_cfl0, rho0=fl.rho0,
-                           fluid_density_only=self.mdbc)
+        self.model = Model(case)
         self.t = 0.0
         self.steps = 0
-        self._fresh_at = -1  # the step count at the last refresh (−1: none since the last step)
-        self.evaluations = 0
+        self.landings = 0  # steps shortened to land on an instant
         self.callbacks: list[Callback] = []
+        self.measurements: list = []
         self.dt_min_seen, self.dt_max_seen = math.inf, 0.0
+        self.dt_cfl_min = math.inf
+        self.sample_s: dict[str, float] = {}
 
-    # ------------------------------------------------------------------ physics of one evaluation
+    # the model's state, for callbacks and scripts
+    particles = property(lambda s: s.model.particles)
+    params = property(lambda s: s.model.params)
 
-    def refresh(self) -> None:
-        """Sort the particles by cell and compute their pressure, sound speed and volume, for
-        probes between steps. The last evaluation's rates are reordered with the particles, so
-        whatever reads them afterwards (force probes) still sees each particle's own values.
-        Several measurements sampling at the same instant share one refresh."""
-        if self._fresh_at == self.steps:
-            return
-        perm = self._sort()
-        r, buf = self.rates, self._pr2  # _pr2 is recomputed below: free as a buffer
-        for name in ("ax", "az", "drho"):
-            gather(getattr(r, name), perm, buf)
-            getattr(r, name)[:] = buf
-        loops.state_pass(self.params, self.particles.rho, self._pr2, self._cs, self._vol)
-        self._wall_density()
-        self._fresh_at = self.steps
-
-    def _wall_density(self) -> None:
-        """mDBC: boundary densities (and their p/ρ², c, V) from the fluid at the ghost nodes."""
-        if not self.mdbc:
-            return
-        p, c, g = self.particles, self.cells, self.cells.grid
-        self.loops.mdbc_pass(self.params, p.x, p.z, p.vx, p.vz, p.row("ghost_x"), p.row("ghost_z"), p.rho,
-                             p.kind, p.body, self._board_motion[4], self._pr2, self._cs, self._vol, c.cell_start,
-                             g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz, self._slip)
-
-    def _sort(self) -> np.ndarray:
-        p, c = self.particles, self.cells
-        perm = c.sort(p.x, p.z)
-        p.reorder(perm)
-        gather(c.keys, perm, self._keys_sorted)  # cell keys in the new order
-        return perm
-
-    def volumes(self) -> np.ndarray:
-        """Particle volumes m/ρ [m² per m width] as of the last refresh."""
-        return self._vol
-
-    def evaluate(self) -> Rates:
-        """Sort the particles by cell, then compute every particle's rates."""
-        p, c, prm, r = self.particles, self.cells, self.params, self.rates
-        self._sort()  # the rates are about to be recomputed: no need to carry them along
-        self._fresh_at = -1  # positions move after this: the next refresh must sort again
-        loops.state_pass(prm, p.rho, self._pr2, self._cs, self._vol)
-        self._wall_density()
-        keys = self._keys_sorted
-        txx, txz, tzz = self._tau
-        if self.loops.uses_sps:
-            self.loops.sps_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys,
-                                c.grid.ncx, txx, txz, tzz)
-        r.a2max, r.dt_cv = self.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self._pr2,
-                                               self._cs, self._vol, txx, txz, tzz, c.cell_start, keys,
-                                               c.grid.ncx, r.ax, r.az, r.drho)
-        self.evaluations += 1
-        return r
-
-    def move_boards(self, t: float) -> None:
-        """Put every wavemaker board where its law has it at time t [s]."""
-        if not self.boards:
-            return
-        m = self._board_motion
-        for k, law in enumerate(self.boards):
-            m[:, k] = 0.0
-            if self._board_axis[k] == "flap":
-                m[4, k] = law.angle(t)
-                m[5, k] = law.angular_velocity(t)
-                m[6, k], m[7, k] = law.hinge
-            else:
-                axis = 1 if self._board_axis[k] == "z" else 0  # row offset: x or z
-                m[axis, k] = law.displacement(t)
-                m[2 + axis, k] = law.velocity(t)
-        p = self.particles
-        integrators.move_boards(p.f, p.kind, p.body, *m)
-
-    def time_step(self) -> float:
-        """Δt from the last evaluation (eq 3-23) [s]."""
-        return timestep.cfl_step(self.case.scheme.cfl, self.params.h, math.sqrt(self.rates.a2max),
-                                 self.rates.dt_cv)
-
-    # ------------------------------------------------------------------ schedule and run
+    def fluid_mass(self) -> float:
+        """Total fluid mass [kg per m width]."""
+        return self.model.fluid_mass()
 
     def add_callback(self, fn: Callable, interval: float) -> None:
-        """Call ``fn(sim)`` at t = 0 and then every ``interval`` seconds of physical time."""
+        """Call ``fn(sim)`` at t = 0 and then every ``interval`` seconds of physical time
+        (landed on exactly)."""
         if not interval > 0:
             raise ValueError(f"callback interval must be > 0 s, got {interval}")
         self.callbacks.append(Callback(fn, interval))
 
-    def _due(self):
-        for cb in self.callbacks:
-            if self.t >= cb.next_t - 1e-12:
-                cb.fn(self)
-                while cb.next_t <= self.t + 1e-12:
-                    cb.next_t += cb.interval
+    # ------------------------------------------------------------------ schedule
 
-    def fluid_mass(self) -> float:
-        """Total fluid mass [kg per m width]."""
-        return self.particles.n_fluid * self.params.mass
+    def _schedules(self) -> list[Schedule]:
+        by_interval: dict[float, Schedule] = {}
+        for item in [*self.measurements, *self.callbacks]:
+            by_interval.setdefault(item.interval, Schedule(item.interval)).items.append(item)
+        return list(by_interval.values())
 
-    def run(self) -> "RunResult":
-        """Advance to the end time, writing frames and calling callbacks; returns a summary.
+    def _sample_due(self, schedules: list[Schedule]) -> None:
+        due = [s for s in schedules if s.next_t <= self.t + SAME_INSTANT]
+        if not due:
+            return
+        items = [it for s in due for it in s.items]
+        if any(it.needs_refresh for it in items):
+            self.model.refresh()  # one sort and state pass for all that sample now
+        for it in items:
+            w0 = time.perf_counter()
+            it.sample(self if isinstance(it, Callback) else self.model, self.t)
+            self.sample_s[it.name] = self.sample_s.get(it.name, 0.0) + time.perf_counter() - w0
+        for s in due:
+            s.passed(self.t)
+
+    # ------------------------------------------------------------------ run
+
+    def run(self) -> Run:
+        """Advance to the end time, writing frames and measurements and calling callbacks;
+        returns the run's results (:class:`~sphflume.io.results.Run`).
 
         An unstable run stops at once: the state it reached is written as a last frame,
-        ``run.json`` records the diagnosis, and :class:`~sphflume.watch.Unstable` is raised.
+        ``run.json`` records the diagnosis, and :class:`~sphflume.engine.watch.Unstable` is raised.
         """
+        model = self.model
         self.out_dir.mkdir(parents=True, exist_ok=True)
-        writer = VtkWriter(self.out_dir) if self.write_vtk else None
-        if writer:
-            self.add_callback(lambda s: writer.write(s.t, s.particles, s.params), self.case.time.output_interval)
-        gauges = WaveGauges(self, self.case.gauges, self.out_dir) if self.case.gauges else None
-        if gauges:
-            self.add_callback(gauges, self.case.interval("gauges"))
-        c = self.case
-        probes = PressureProbes(self, c.pressure_probes, self.out_dir) if c.pressure_probes or c.face_probes else None
-        if probes:
-            self.add_callback(probes, c.interval("pressure"))
-        forces = ForceLog(self, c.forces, self.out_dir) if c.forces else None
-        if forces:
-            self.add_callback(forces, c.interval("force"))
-        profiles = VelocityProfiles(self, c.velocity_profiles, self.out_dir) if c.velocity_profiles else None
-        if profiles:
-            self.add_callback(profiles, c.interval("velocity"))
-        overtop = OvertoppingLog(self, c.overtopping, self.out_dir) if c.overtopping else None
-        if overtop:
-            self.add_callback(overtop, c.interval("overtopping"))
-        boards = BoardLog(self.boards, self.out_dir) if self.boards else None
-        if boards:
-            self.add_callback(boards, min(0.01, self.case.time.output_interval))
+        skip = set() if self.write_vtk else {"frames"}
+        if not self.with_measurements:
+            skip |= {cls.name for cls in measure.TABLE if cls.name != "frames"}
+        self.measurements = measure.build(model, self.case, self.out_dir, skip)
+        schedules = self._schedules()
         t_compile = time.perf_counter()
-        self.evaluate()  # compiles the loops, outside the timed stepping
+        model.evaluate()  # compiles the loops, outside the timed stepping
         compile_s = time.perf_counter() - t_compile
+        evaluations0, sorts0, refreshes0 = model.evaluations, model.sorts, model.refreshes
         status, diagnosis, details = "completed", "", {}
         wall0 = time.perf_counter()
         with _progress(self.progress, self.case.name, self.end_time) as bar:
             last_bar = 0.0
             try:
-                self.watch.check(self.particles, 0.0, 0, math.inf)  # the initial state itself
-                self._due()
-                while self.t < self.end_time - 1e-12:
-                    dt = self.integrator.step(self)
-                    if self.damping:
-                        self.damping(self.particles, dt)
-                    self.t += dt
+                model.check(0.0, 0, math.inf)  # the initial state itself
+                self._sample_due(schedules)
+                while self.t < self.end_time - SAME_INSTANT:
+                    target = min([self.end_time] + [s.next_t for s in schedules])
+                    gap = target - self.t
+                    dt, dt_cfl = model.advance(self.t, landing_rule(gap))
+                    if dt == gap:
+                        self.t = target  # exactly, not t + dt rounded
+                        self.landings += 1
+                    else:
+                        self.t += dt
                     self.steps += 1
                     self.dt_min_seen = min(self.dt_min_seen, dt)
                     self.dt_max_seen = max(self.dt_max_seen, dt)
-                    self.watch.check(self.particles, self.t, self.steps, dt)
-                    self._due()
+                    self.dt_cfl_min = min(self.dt_cfl_min, dt_cfl)
+                    model.check(self.t, self.steps, dt_cfl)  # the CFL step is what collapses
+                    self._sample_due(schedules)
                     now = time.perf_counter()
                     if bar is not None and now - last_bar > 0.25:
                         last_bar = now
@@ -303,27 +196,25 @@ class Simulation:
                         bar.update(min(self.t, self.end_time), rate=f"{rate:,.0f} steps/s")
             except Unstable as err:
                 status, diagnosis, details = "unstable", err.diagnosis, err.details
-                if writer:
-                    writer.write(self.t, self.particles, self.params)
             except KeyboardInterrupt:
                 status, diagnosis = "interrupted", "stopped by the user"
             if bar is not None:
                 bar.update(min(self.t, self.end_time), rate="")
         wall = time.perf_counter() - wall0
-        for log in (gauges, probes, forces, boards, profiles, overtop):
-            if log:
-                log.close()
-        if status == "completed" and writer and writer.frames[-1][0] < self.t - 1e-12 and \
-                self.t - writer.frames[-1][0] > 0.5 * self.case.time.output_interval:
-            writer.write(self.t, self.particles, self.params)
-        result = RunResult(self._summary(status, diagnosis, details, wall, compile_s), self.out_dir)
-        write_json(self.out_dir / "run.json", result.info)
+        for m in self.measurements:
+            m.close(model, self.t, status)
+        counts = dict(evaluations=model.evaluations - evaluations0, sorts=model.sorts - sorts0,
+                      refreshes=model.refreshes - refreshes0)
+        info = self._summary(status, diagnosis, details, wall, compile_s, counts)
+        write_json(self.out_dir / "run.json", info)
         if status == "unstable":
             raise Unstable(diagnosis, details)
-        return result
+        return Run(self.out_dir, info)
 
-    def _summary(self, status, diagnosis, details, wall, compile_s) -> dict:
-        p = self.particles
+    def _summary(self, status, diagnosis, details, wall, compile_s, counts) -> dict:
+        model, p = self.model, self.model.particles
+        d = model.describe()
+        sampling = sum(self.sample_s.values())
         return {
             "status": status,
             "diagnosis": diagnosis,
@@ -332,21 +223,29 @@ class Simulation:
             "versions": {"sphflume": __version__, "numba": numba.__version__, "numpy": np.__version__,
                          "python": sys.version.split()[0]},
             "machine": {"platform": platform.platform(), "cpus": os.cpu_count(), "threads": self.threads},
-            "particles": {"fluid": p.n_fluid, "boundary": p.n_boundary, "total": p.n,
-                          "boundary_layers": self.layers},
-            "parameters": self.params._asdict(),
-            "wavemakers": [b.describe() for b in self.boards],
+            "particles": d["particles"],
+            "parameters": d["parameters"],
+            "boundary": d["boundary"],
+            "wavemakers": d["wavemakers"],
+            "measurements": [m.name for m in self.measurements],
             "gauges": [g.model_dump() for g in self.case.gauges],
             "pressure_probes": [g.model_dump() for g in self.case.pressure_probes],
             "forces": [g.model_dump() for g in self.case.forces],
             "t_end": self.t,
             "steps": self.steps,
-            "force_evaluations": self.evaluations - 1,
+            "landed_steps": self.landings,
+            "force_evaluations": counts["evaluations"],
+            "sorts": counts["sorts"],
+            "refreshes": counts["refreshes"],
             "dt": {"min": self.dt_min_seen if self.steps else None, "max": self.dt_max_seen if self.steps else None,
-                   "mean": self.t / self.steps if self.steps else None},
-            "max_density_variation": self.watch.max_density_variation,
+                   "mean": self.t / self.steps if self.steps else None,
+                   "cfl_min": self.dt_cfl_min if self.steps else None},
+            "max_density_variation": model.watch.max_density_variation,
             "compile_s": compile_s,
             "wall_s": wall,
+            # where the wall time went: sampling (each measurement, callback and writer) and the rest
+            "timing_s": {"sampling": sampling, "stepping": wall - sampling,
+                         **{f"sample_{k}": v for k, v in self.sample_s.items()}},
             "particle_steps_per_s": p.n * self.steps / wall if wall > 0 else None,
         }
 
@@ -385,24 +284,9 @@ def _progress(enabled, name, total):
     return _Bar(name, total) if enabled else _NoBar()
 
 
-@dataclass
-class RunResult:
-    """What a run wrote: ``info`` (the run.json content) and the output folder."""
-    info: dict
-    out_dir: Path
-    frames: list = field(default_factory=list)
-
-    def __post_init__(self):
-        pvd = self.out_dir / "particles.pvd"
-        self.frames = read_pvd(pvd) if pvd.exists() else []
-
-    def frame(self, k: int) -> dict:
-        """Arrays of frame k (negative counts from the end)."""
-        return read_vtu(self.frames[k][1])
+RunResult = Run  # the name earlier versions returned from run(): one reader, io.results.Run
 
 
-def read_results(out_dir: str | Path) -> RunResult:
+def read_results(out_dir: str | Path) -> Run:
     """Open the results a run left in ``out_dir``."""
-    import json
-    out_dir = Path(out_dir)
-    return RunResult(json.loads((out_dir / "run.json").read_text()), out_dir)
+    return Run(out_dir)

@@ -1,16 +1,21 @@
-"""Time integrators (thesis §3.3.1). Each step is an explicit, short list of operations on a
-simulation that offers ``evaluate()`` (sort, then rates) and ``time_step()`` (CFL, eq 3-23).
+"""Time integrators (thesis §3.3.1). Each step is an explicit, short list of operations on the
+model (``engine.model``), which offers ``evaluate()`` (sort, then rates), ``time_step()`` (CFL,
+eq 3-23) and ``move_boards(t)``.
 
-Boundary particles (DBC) integrate density only; their density is not allowed below ρ0, as in
-DualSPHysics, so a wall never pulls fluid onto it. Fixed ones keep their place; moving ones
-(wavemaker boards) are put where their law says after every position update
-(``sim.move_boards(t)``).
+A step is given the time t [s] it starts from and ``clip``, the driver's rule that turns the CFL
+step into the step taken (shortened to land exactly on a sampling instant or the end time).
+
+Boundary particles integrate density only, kept at or above the boundary treatment's
+``density_floor`` (DBC: ρ0, so a wall never pulls fluid onto it; mDBC: none). Fixed ones keep
+their place; moving ones (wavemaker boards) are put where their law says after every position
+update.
 """
 from __future__ import annotations
 
 import math
 
 import numba as nb
+from sphflume.engine.particles import FLUID, MOVING
 
 OPTS = dict(error_model="numpy", nogil=True, cache=True)
 
@@ -21,7 +26,7 @@ X, Z, VX, VZ, RHO, XREF, ZREF, E0, E1, E2, E3, E4 = range(12)
 
 
 @nb.njit(parallel=True, **OPTS)
-def _verlet_update(f, kind, ax, az, drho, dt, euler, rho0):
+def _verlet_update(f, kind, ax, az, drho, dt, euler, rho_floor):
     # extra rows: E0 = vx_prev, E1 = vz_prev, E2 = rho_prev
     for i in nb.prange(kind.size):
         if euler:  # eqs 3-19 … 3-21
@@ -29,8 +34,8 @@ def _verlet_update(f, kind, ax, az, drho, dt, euler, rho0):
         else:      # eqs 3-15 … 3-17
             rn = f[E2, i] + 2.0 * dt * drho[i]
         f[E2, i] = f[RHO, i]
-        if kind[i] != 0:
-            f[RHO, i] = max(rn, rho0)
+        if kind[i] != FLUID:
+            f[RHO, i] = max(rn, rho_floor)
         else:
             f[RHO, i] = rn
             if euler:
@@ -48,15 +53,15 @@ def _verlet_update(f, kind, ax, az, drho, dt, euler, rho0):
 
 
 @nb.njit(parallel=True, **OPTS)
-def _symplectic_predict(f, kind, ax, az, drho, dt, rho0):
+def _symplectic_predict(f, kind, ax, az, drho, dt, rho_floor):
     # extra rows E0…E4: the state at the start of the step (x, z, vx, vz, ρ)
     half = 0.5 * dt
     for i in nb.prange(kind.size):
         for r in range(5):
             f[E0 + r, i] = f[r, i]
         rn = f[RHO, i] + half * drho[i]
-        if kind[i] != 0:
-            f[RHO, i] = max(rn, rho0)
+        if kind[i] != FLUID:
+            f[RHO, i] = max(rn, rho_floor)
         else:
             f[RHO, i] = rn
             f[X, i] += half * f[VX, i]
@@ -66,14 +71,14 @@ def _symplectic_predict(f, kind, ax, az, drho, dt, rho0):
 
 
 @nb.njit(parallel=True, **OPTS)
-def _symplectic_correct(f, kind, ax, az, drho, dt, rho0):
+def _symplectic_correct(f, kind, ax, az, drho, dt, rho_floor):
     half = 0.5 * dt
     for i in nb.prange(kind.size):
         # ρⁿ⁺¹ = ρⁿ (2 − ε)/(2 + ε), ε = −(Dⁿ⁺½/ρⁿ⁺½) Δt (Leimkuhler; as DualSPHysics)
         eps = -drho[i] / f[RHO, i] * dt
         rn = f[E4, i] * (2.0 - eps) / (2.0 + eps)
-        if kind[i] != 0:
-            f[RHO, i] = max(rn, rho0)
+        if kind[i] != FLUID:
+            f[RHO, i] = max(rn, rho_floor)
         else:
             f[RHO, i] = rn
             vxn = f[E2, i] + dt * ax[i]
@@ -90,7 +95,7 @@ def move_boards(f, kind, body, disp_x, disp_z, vel_x, vel_z, theta, omega, hinge
     [rad, counter-clockwise] about (hinge_x, hinge_z)[body] from their reference position,
     then shifted by disp[body] [m]; velocity vel[body] + omega[body] × r [m/s]."""
     for i in nb.prange(kind.size):
-        if kind[i] == 2:
+        if kind[i] == MOVING:
             b = body[i]
             rx = f[XREF, i] - hinge_x[b]
             rz = f[ZREF, i] - hinge_z[b]
@@ -120,15 +125,20 @@ class Verlet:
         p.row("vz_prev")[:] = p.vz
         p.row("rho_prev")[:] = p.rho
 
-    def step(self, sim) -> float:
-        sim.evaluate()
-        dt = sim.time_step()
+    def step(self, model, t: float, clip=None) -> tuple[float, float]:
+        """Advance from t [s]; returns (the step taken, the CFL step) [s]."""
+        model.evaluate()
+        dt_cfl = model.time_step()
+        dt = clip(dt_cfl) if clip else dt_cfl
         self.count += 1
         euler = (self.count % self.euler_every == 0) or self.count == 1
-        p, r = sim.particles, sim.rates
-        _verlet_update(p.f, p.kind, r.ax, r.az, r.drho, dt, euler, sim.params.rho0)
-        sim.move_boards(sim.t + dt)
-        return dt
+        p, r = model.particles, model.rates
+        _verlet_update(p.f, p.kind, r.ax, r.az, r.drho, dt, euler, model.boundary.density_floor)
+        model.move_boards(t + dt)
+        return dt, dt_cfl
+
+    def state(self) -> dict:
+        return {"count": self.count}
 
 
 class Symplectic:
@@ -141,16 +151,23 @@ class Symplectic:
     def init_state(self, p):
         pass
 
-    def step(self, sim) -> float:
-        p, r = sim.particles, sim.rates
-        sim.evaluate()
-        dt = sim.time_step()
-        _symplectic_predict(p.f, p.kind, r.ax, r.az, r.drho, dt, sim.params.rho0)
-        sim.move_boards(sim.t + 0.5 * dt)
-        sim.evaluate()
-        _symplectic_correct(p.f, p.kind, r.ax, r.az, r.drho, dt, sim.params.rho0)
-        sim.move_boards(sim.t + dt)
-        return dt
+    def step(self, model, t: float, clip=None) -> tuple[float, float]:
+        """Advance from t [s]; returns (the step taken, the CFL step) [s]."""
+        r = model.rates
+        model.evaluate()
+        dt_cfl = model.time_step()
+        dt = clip(dt_cfl) if clip else dt_cfl
+        floor = model.boundary.density_floor
+        p = model.particles  # after the sort: the arrays are the reordered ones
+        _symplectic_predict(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)
+        model.move_boards(t + 0.5 * dt)
+        model.evaluate()
+        _symplectic_correct(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)
+        model.move_boards(t + dt)
+        return dt, dt_cfl
+
+    def state(self) -> dict:
+        return {}
 
 
 def get(scheme) -> Verlet | Symplectic:

@@ -21,6 +21,7 @@ import numpy as np
 
 from sphflume.physics import diffusion, eos, equations, interpolation, kernels, mdbc, viscosity
 from sphflume.engine.neighbours import REACH as R
+from sphflume.engine.particles import FIXED, FLUID, MOVING
 
 # fastmath without 'nnan'/'ninf': sums may be reassociated (neighbour order is arbitrary anyway)
 # and divisions by loop constants become multiplications, but NaN and infinity still propagate
@@ -138,7 +139,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 ax += m * (px + vxa + sx)
                 az += m * (pz + vza + sz)
                 dr += cont_pair(rhoi, volj, dvx, dvz, dx, dz, fw)
-                if kind[j] == 0:
+                if kind[j] == FLUID:
                     dr += diff_pair(prm, rhoi, rhoj, dz, r2, ir2, fw, volj)
                 mu = max(mu, cv_rate(h, dvx, dvz, dx, dz, ir2))
         return ax, az - prm.g, dr, mu
@@ -159,7 +160,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         for rz in range(-R, R + 1):
             j0, j1 = row_run(cell_start, cx, cz, ncx, rz)
             for j in range(j0, j1):
-                if kind[j] != 0:
+                if kind[j] != FLUID:
                     continue
                 dx = xi - x[j]
                 dz = zi - z[j]
@@ -186,7 +187,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         a2max = 0.0
         dtcv = np.inf
         for i in nb.prange(x.size):
-            if kind[i] == 0:
+            if kind[i] == FLUID:
                 a_x, a_z, d, mu = fluid_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs, vol,
                                                  txx, txz, tzz, cell_start, np.int64(keys[i]), ncx)
                 ax[i] = a_x
@@ -205,7 +206,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         def sps_pass(prm, x, z, vx, vz, rho, kind, cell_start, keys, ncx, txx, txz, tzz):
             """SPS stress of every fluid particle from its SPH velocity gradient."""
             for i in nb.prange(x.size):
-                if kind[i] != 0:
+                if kind[i] != FLUID:
                     txx[i] = txz[i] = tzz[i] = 0.0
                     continue
                 xi, zi, vxi, vzi = x[i], z[i], vx[i], vz[i]
@@ -232,30 +233,25 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 txx[i], txz[i], tzz[i] = stress(prm, rho[i], uxx, uxz, uzx, uzz)
 
     @nb.njit(parallel=True, **OPTS)
-    def interpolate(prm, px, pz, x, z, kind, vol, field, cell_start, gx0, gz0, inv_cell, ncx, ncz,
-                    sum_w, sum_wf):
-        """Kernel sums over fluid particles at points (px, pz) [m]: Σ Vⱼ W (the fluid fraction,
-        1 inside the water) and Σ Vⱼ W fⱼ; their ratio is the Shepard interpolate of f."""
+    def fraction(prm, px, pz, x, z, kind, vol, cell_start, gx0, gz0, inv_cell, ncx, ncz, out):
+        """Fluid fraction Σ Vⱼ W over the fluid particles at points (px, pz) [m]: 1 inside the
+        water, falling through ½ across the free surface."""
         for k in nb.prange(px.size):
             ix = min(max(int(math.floor((px[k] - gx0) * inv_cell)), R), ncx - 1 - R)
             iz = min(max(int(math.floor((pz[k] - gz0) * inv_cell)), R), ncz - 1 - R)
             sw = 0.0
-            swf = 0.0
             for rz in range(-R, R + 1):
                 j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
                 for j in range(j0, j1):
-                    if kind[j] != 0:
+                    if kind[j] != FLUID:
                         continue
                     dx = px[k] - x[j]
                     dz = pz[k] - z[j]
                     r2 = dx * dx + dz * dz
                     if r2 >= prm.r2max:
                         continue
-                    wv = kw(math.sqrt(r2), prm.h) * vol[j]
-                    sw += wv
-                    swf += wv * field[j]
-            sum_w[k] = sw
-            sum_wf[k] = swf
+                    sw += kw(math.sqrt(r2), prm.h) * vol[j]
+            out[k] = sw
 
     @nb.njit(**OPTS)
     def corrected_sums(prm, qx, qz, x, z, kind, vol, field, vx, vz, cell_start, gx0, gz0, inv_cell,
@@ -272,7 +268,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         for rz in range(-R, R + 1):
             j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
             for j in range(j0, j1):
-                if kind[j] != 0 and not with_boundary:
+                if kind[j] != FLUID and not with_boundary:
                     continue
                 dx = x[j] - qx
                 dz = z[j] - qz
@@ -312,7 +308,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         makes from the fluid's Shepard velocity at the ghost."""
         m = prm.mass
         for i in nb.prange(x.size):
-            if kind[i] == 0:
+            if kind[i] == FLUID:
                 continue
             ox, oz = gox[i], goz[i]
             if ox == 0.0 and oz == 0.0:  # interior particle: never meets the fluid
@@ -321,7 +317,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 cs[i] = prm.c0
                 vol[i] = m / prm.rho0
                 continue
-            if kind[i] == 2:
+            if kind[i] == MOVING:
                 th = theta[body[i]]
                 if th != 0.0:
                     c, s = math.cos(th), math.sin(th)
@@ -330,7 +326,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 prm, x[i] + ox, z[i] + oz, x, z, kind, vol, rho, vx, vz, cell_start, gx0, gz0, inv_cell,
                 ncx, ncz, False)
             rb = _mdbc_density(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, -ox, -oz, prm.rho0)
-            if kind[i] == 1 and slip != 0:
+            if kind[i] == FIXED and slip != 0:
                 vx[i], vz[i] = _mdbc_velocity(slip, su, sw, a00, ox, oz)
             rho[i] = rb
             p = _eos_pressure(rb, prm.rho0, prm.b, prm.gamma)
@@ -358,7 +354,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
 
     loops = Loops()
     loops.interact = interact
-    loops.interpolate = interpolate
+    loops.fraction = fraction
     loops.pressure_field = pressure_field
     loops.sps_pass = sps_pass
     loops.mdbc_pass = mdbc_pass

@@ -2,16 +2,28 @@
 
 Rows 0…4 are x, z [m], vx, vz [m/s], ρ [kg/m³]; an integrator appends the rows it needs
 (previous velocity and density for Verlet, the start-of-step state for symplectic).
-``kind`` is 0 for fluid, 1 for fixed and 2 for moving boundary; ``body`` is the wavemaker a
+``kind`` is a :class:`Kind` (fluid, fixed or moving boundary); ``body`` is the wavemaker a
 moving particle belongs to (else −1); ``solid`` the case solid a fixed boundary particle
 belongs to (else −1); ``pid`` is the particle's original index. Rows x_ref,
 z_ref keep each particle's initial position (a moving board's particles are placed from it).
 """
 from __future__ import annotations
 
+from enum import IntEnum
+
 import numpy as np
 
 from sphflume.engine.neighbours import gather, gather_rows
+
+class Kind(IntEnum):
+    """What a particle is. Stored as int8 in ``ParticleSet.kind``; the compiled loops compare
+    against the plain ints ``FLUID``, ``FIXED``, ``MOVING`` below (Numba freezes them)."""
+    FLUID = 0   # water
+    FIXED = 1   # boundary particle of a fixed solid (tank, structure, beach)
+    MOVING = 2  # boundary particle whose motion is prescribed (wavemaker board, gate)
+
+
+FLUID, FIXED, MOVING = int(Kind.FLUID), int(Kind.FIXED), int(Kind.MOVING)
 
 BASE_FIELDS = ("x", "z", "vx", "vz", "rho", "x_ref", "z_ref")
 
@@ -32,7 +44,7 @@ class ParticleSet:
         self._fbuf = np.empty_like(self.f)
         self._kbuf = np.empty_like(self.kind)
         self._pbuf = np.empty_like(self.pid)
-        self.n_fluid = int((self.kind == 0).sum())
+        self.n_fluid = int((self.kind == FLUID).sum())
         self.n_boundary = n - self.n_fluid
 
     @property
@@ -41,7 +53,19 @@ class ParticleSet:
 
     def row(self, name: str) -> np.ndarray:
         """A view of one field."""
-        return self.f[self.fields.index(name)]
+        return self.f[self.index(name)]
+
+    def index(self, name: str) -> int:
+        """The row number of field ``name`` in ``f`` (for the compiled loops, which index rows)."""
+        try:
+            return self.fields.index(name)
+        except ValueError:
+            raise KeyError(f"no particle field '{name}' (fields: {', '.join(self.fields)})") from None
+
+    @property
+    def fluid(self) -> np.ndarray:
+        """Mask of the fluid particles (in the current order)."""
+        return self.kind == FLUID
 
     x = property(lambda s: s.f[0])
     z = property(lambda s: s.f[1])

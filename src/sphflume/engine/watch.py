@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numba as nb
 import numpy as np
+from sphflume.engine.particles import FLUID
 
 OPTS = dict(error_model="numpy", nogil=True, cache=True)
 
@@ -33,9 +34,9 @@ def _code(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi, fluid_only):
     if not (math.isfinite(x) and math.isfinite(z) and math.isfinite(vx)
             and math.isfinite(vz) and math.isfinite(rho)):
         return NONFINITE
-    if kind == 0 and (x < xlo or x > xhi or z < zlo or z > zhi):
+    if kind == FLUID and (x < xlo or x > xhi or z < zlo or z > zhi):
         return OUTSIDE
-    if (kind == 0 or not fluid_only) and (rho < rlo or rho > rhi):
+    if (kind == FLUID or not fluid_only) and (rho < rlo or rho > rhi):
         return DENSITY
     return OK
 
@@ -48,7 +49,7 @@ def _count_bad(x, z, vx, vz, rho, kind, xlo, xhi, zlo, zhi, rlo, rhi, fluid_only
     for i in nb.prange(x.size):
         if _code(x[i], z[i], vx[i], vz[i], rho[i], kind[i], xlo, xhi, zlo, zhi, rlo, rhi, fluid_only) != OK:
             bad += 1
-        if kind[i] == 0:
+        if kind[i] == FLUID:
             var = max(var, abs(rho[i] - rho0) / rho0)
     return bad, var
 
@@ -89,7 +90,7 @@ class Watch:
         self.max_density_variation = max(self.max_density_variation, var)
         if bad:
             i, code = _first_bad(*args)
-            kind = "fluid" if p.kind[i] == 0 else "boundary"
+            kind = "fluid" if p.kind[i] == FLUID else "boundary"
             details = dict(reason=_REASONS[code], particle=int(p.pid[i]), kind=kind,
                            x=float(p.x[i]), z=float(p.z[i]), vx=float(p.vx[i]), vz=float(p.vz[i]),
                            rho=float(p.rho[i]), t=t, step=step)

@@ -1,8 +1,48 @@
 """Rows every laboratory report shares."""
 from __future__ import annotations
 
+import numpy as np
+
 from sphflume.io.report import Row
 from sphflume.io.results import Run
+from sphflume.setup.case import Case, case_from_dict
+
+
+def case_of(run: Run) -> Case:
+    """The validated case a run was made from (as its run.json records it): the comparisons
+    read geometry, water level and wave from it, not from copies of the case file's numbers."""
+    raw = dict(run.info["case"])
+    raw.pop("source", None)
+    return case_from_dict(raw, f"{run.folder / 'run.json'}")
+
+
+def still_water_level(case: Case) -> float:
+    """Level [m] of the case's still water (its first ``still_water`` region)."""
+    return next(r.level for r in case.fluid_regions if r.type == "still_water")
+
+
+def bed_z(case: Case, x):
+    """Top of the solids [m] at x (a float for a float, an array for an array): the highest z, below the domain's top, at which a point
+    lies in a solid (a tank's bed, a beach, a structure), found to 1e-9 m by bisection."""
+    z0, z1 = case.domain.z
+    zs = np.linspace(z1, z0 - 0.1 * (z1 - z0), 4001)  # top down, past the bed
+
+    def solid(xv, z):
+        X = np.full(np.shape(z), xv)
+        return np.any([s.inside(X, z) for s in case.solids], axis=0)
+
+    out = []
+    for xv in np.atleast_1d(np.asarray(x, float)):
+        hit = np.flatnonzero(solid(xv, zs))
+        if hit.size == 0 or hit[0] == 0:
+            out.append(np.nan)
+            continue
+        lo, hi = zs[hit[0]], zs[hit[0] - 1]  # solid, free
+        while hi - lo > 1e-9:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if solid(xv, np.array([mid]))[0] else (lo, mid)
+        out.append(lo)
+    return np.array(out) if np.ndim(x) else out[0]
 
 
 def density_rows(run: Run) -> list[Row]:

@@ -8,17 +8,17 @@ import numpy as np
 
 from sphflume.io.report import Figure, Row, plot_series
 from sphflume.io.results import Run, peak
-from sphflume.experiments.common import density_rows, run_line, snapshot_figures
+from sphflume.experiments.common import case_of, density_rows, run_line, snapshot_figures, still_water_level
 
 CASE = "esteban2008"
 TITLE = "Esteban et al. (2008) — dam-break bore onto a caisson"
-SWL = 0.15
 MEASURED = {"mid_peak": 0.078, "mid_reflected": 0.102, "inc_peak": 0.20, "inc_time": 4.35}
 THESIS = {"mid_peak": 0.10, "mid_reflected": 0.086, "inc_peak": 0.20}
 
 
 def compare(run: Run, figdir: Path):
     g = run.series("gauges")
+    SWL = still_water_level(case_of(run))
     mid, inc = g["mid_tank"] - SWL, g["incident"] - SWL
     rows = []
     t_mid, m_peak = peak(g.t, mid, 0.0, 5.0)

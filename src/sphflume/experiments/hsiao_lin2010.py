@@ -11,15 +11,10 @@ import numpy as np
 
 from sphflume.io.report import Figure, Row, plot_series, plot_snapshots
 from sphflume.io.results import Run, peak
-from sphflume.experiments.common import density_rows, run_line, snapshot_figures
+from sphflume.experiments.common import bed_z, case_of, density_rows, run_line, snapshot_figures, still_water_level
 
 CASE = "hsiao_lin2010"
 TITLE = "Hsiao & Lin (2010) — solitary wave on a seawall"
-H, h = 0.07, 0.2
-# beds under the gauges that stand on or behind the seawall (GEOMETRY.txt): their records are
-# the local depth
-BED = {"WG28": 0.18 + (13.732 - 13.6) * 0.076 / 0.30, "WG37": 0.256 - (14.005 - 13.948) * 0.054 / 0.097,
-       "WG40": (14.12 - 10.0) / 20.0}
 # figures the thesis quotes (§6.1.3): its reading of the paper, and its own SPHysics results
 THESIS_READING = {"WG1": 0.062, "WG3": 0.070, "WG10": 0.082}
 THESIS_SPH = {"WG1": 0.057, "WG3": 0.052, "WG10": 0.060}
@@ -39,17 +34,18 @@ def measured() -> dict[str, np.ndarray]:
 
 
 def _outlines(run: Run):
-    from sphflume.setup.case import case_from_dict
-    from sphflume.setup.structures import polygons
-    raw = dict(run.info["case"])
-    raw.pop("source", None)
-    case = case_from_dict(raw)
-    return [list(map(tuple, p)) for s in case.solids if s.type != "tank" for p in polygons(s)]
+    case = case_of(run)
+    return [list(map(tuple, p)) for s in case.solids for p in s.polygons()]
 
 
 def compare(run: Run, figdir: Path):
     """(intro lines, rows, figures, notes) of the report."""
     g = run.series("gauges")
+    case = case_of(run)
+    h = still_water_level(case)
+    # the gauges on or behind the seawall (solids[0]) record the local depth: over the bed there
+    toe = case.solids[0].toe[0]
+    BED = {q.name: float(bed_z(case, q.x)) for q in case.gauges if q.x >= toe}
     meas = measured()
     t_wg1, _ = peak(g.t, g["WG1"] - h)
     rows, notes = [], []

@@ -11,21 +11,15 @@ import numpy as np
 from sphflume.io.output import read_vtu
 from sphflume.io.report import Figure, Row, plot_series
 from sphflume.io.results import Run, peak
-from sphflume.experiments.common import density_rows, run_line, snapshot_figures
+from sphflume.experiments.common import bed_z, case_of, density_rows, run_line, snapshot_figures, still_water_level
+from sphflume.engine.particles import FLUID
 
 CASE = "ramsden1993"
 TITLE = "Ramsden (1993) — solitary wave, breaking, bore impact on a wall"
-H0_h0, h0 = 0.288, 0.47
-TOE, SLOPE, WALL = 0.52, 1 / 50, 23.77  # foot of the 1:50 slope and the wall [m] (the case file)
 B_SECTION = 0.0495  # instrumented width [m]
 TABLE_4_1 = {"H0/h0": 0.288, "H_b": 0.203, "H_b/h_b": 1.21, "x_b": 15.6, "H": 0.049, "c_w": 1.26}
 THESIS = {"H0/h0": 0.290, "x_b": 15.0, "H_b/h_b": 1.2, "F": 4.6}  # §6.1.1, high resolution
 F_MEASURED = 4.5  # N on the instrumented section
-
-
-def bed(x):
-    """Bed elevation [m] at x."""
-    return np.where(x < TOE, 0.0, (np.asarray(x) - TOE) * SLOPE)
 
 
 def _gauges(run: Run):
@@ -36,6 +30,13 @@ def _gauges(run: Run):
 
 def compare(run: Run, figdir: Path):
     g, xs, zs = _gauges(run)
+    case = case_of(run)
+    h0 = still_water_level(case)
+    WALL = float(case.solids[0].faces()["front"].a[0])  # the instrumented wall's face [m]
+
+    def bed(x):
+        return bed_z(case, x)
+
     eta = zs - h0
     rows, figs, notes = [], [], []
     # H0/h0: the crest at the gauge nearest the board. The assumed bed has no flat stretch past
@@ -91,7 +92,7 @@ def compare(run: Run, figdir: Path):
     tops = []
     for _, path in run.frames:
         fr = read_vtu(path)
-        pts, fl = fr["points"], fr["type"] == 0
+        pts, fl = fr["points"], fr["type"] == FLUID
         near = fl & (pts[:, 0] > WALL - 3 * dx)
         if near.any():
             tops.append(pts[near, 2].max())

@@ -13,7 +13,6 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 from pyevtk.hl import pointsToVTK
 
-from sphflume.engine.loops import pressure_field
 
 _VTK_TYPES = {"Float64": np.float64, "Float32": np.float32, "Int8": np.int8, "UInt8": np.uint8,
               "Int32": np.int32, "UInt32": np.uint32, "Int64": np.int64}
@@ -27,8 +26,9 @@ class VtkWriter:
         self.folder.mkdir(parents=True, exist_ok=True)
         self.frames: list[tuple[float, str]] = []
 
-    def write(self, t: float, particles, prm) -> Path:
-        """Write one frame at time ``t`` [s]: position, velocity, density, pressure, type, id."""
+    def write(self, t: float, particles, pressure: np.ndarray) -> Path:
+        """Write one frame at time ``t`` [s]: position, velocity, density, pressure [Pa] (given
+        per particle in the particles' current order), type, id."""
         p = particles
         order = np.argsort(p.pid, kind="stable")  # frames in the case's particle order
         x = np.ascontiguousarray(p.x[order], np.float64)
@@ -37,8 +37,7 @@ class VtkWriter:
         y = np.zeros_like(x)
         vx = np.ascontiguousarray(p.vx[order], np.float64)
         vz = np.ascontiguousarray(p.vz[order], np.float64)
-        pressure = np.empty_like(rho)
-        pressure_field(prm, rho, pressure)
+        pressure = np.ascontiguousarray(pressure[order], np.float64)
         name = f"particles_{len(self.frames):04d}"
         pointsToVTK(str(self.folder / name), x, y, z, data={
             "velocity": (vx, y.copy(), vz),
@@ -83,25 +82,6 @@ def read_series(path) -> tuple[list[str], np.ndarray]:
     with open(path) as fh:
         names = fh.readline().strip().split(",")[1:]
     return names, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-
-
-class BoardLog:
-    """The moving boards' trajectories, ``wavemakers.csv``: t [s], then X [m] and U [m/s]
-    of each board (as the thesis' figs 6-1 and 6-13)."""
-
-    def __init__(self, laws, folder: Path):
-        self.laws = laws
-        self.log = CsvLog(Path(folder) / "wavemakers.csv",
-                          [f"{c}{k}" for k in range(len(laws)) for c in ("X", "U")])
-
-    def __call__(self, sim) -> None:
-        vals = []
-        for law in self.laws:
-            vals += [law.displacement(sim.t), law.velocity(sim.t)]
-        self.log.row(sim.t, vals, ".7f")
-
-    def close(self) -> None:
-        self.log.close()
 
 
 def read_vtu(path: str | Path) -> dict[str, np.ndarray]:

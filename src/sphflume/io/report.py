@@ -16,6 +16,7 @@ import matplotlib
 matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from sphflume.engine.particles import FLUID
 
 
 @dataclass
@@ -144,7 +145,7 @@ def plot_snapshots(path: Path, frames: list[tuple[float, dict]], field: str, xli
     fig, axes = plt.subplots(n, 1, figsize=(11, 1.9 * n + 0.5), squeeze=False)
     for ax, (t, fr) in zip(axes[:, 0], frames):
         pts = fr["points"]
-        fl = fr["type"] == 0
+        fl = fr["type"] == FLUID
         if field == "velocity":
             v = fr["velocity"]
             c = np.hypot(v[:, 0], v[:, 2])[fl]

@@ -29,11 +29,17 @@ class Series:
 
 
 class Run:
-    """The files of one run folder (``run.json`` and whichever series it wrote)."""
+    """The files of one run folder: ``info`` (run.json), whichever series it wrote, its frames.
+    What ``Simulation.run()`` returns and ``sphflume.read_results(folder)`` opens."""
 
-    def __init__(self, folder: str | Path):
+    def __init__(self, folder: str | Path, info: dict | None = None):
         self.folder = Path(folder)
-        self.info = json.loads((self.folder / "run.json").read_text())
+        self.info = info if info is not None else json.loads((self.folder / "run.json").read_text())
+
+    @property
+    def out_dir(self) -> Path:
+        """The run folder (the name ``RunResult`` had for it)."""
+        return self.folder
 
     def series(self, name: str) -> Series | None:
         """``gauges``, ``pressure``, ``forces``, ``overtopping``, ``velocity``, ``wavemakers``."""
@@ -44,6 +50,11 @@ class Run:
     def frames(self) -> list[tuple[float, Path]]:
         pvd = self.folder / "particles.pvd"
         return read_pvd(pvd) if pvd.exists() else []
+
+    def frame(self, k: int) -> dict:
+        """Arrays of frame k (negative counts from the end): points (N × 3), velocity, density,
+        pressure, type, id."""
+        return read_vtu(self.frames[k][1])
 
     def frame_near(self, t: float) -> tuple[float, dict] | None:
         """The frame closest to time t [s]: (its time, its arrays), or None without frames."""

@@ -1,1 +1,31 @@
-"""Measurements taken during a run (gauges, pressure probes, forces, velocity profiles, overtopping, board trajectories, frames), each built from the case through one table (``TABLE``)."""
+"""Measurements taken during a run, each one module, built from the case through one table.
+
+``TABLE`` lists them; the driver builds every one whose ``wanted(case)`` is true and puts it on
+its schedule (``measure.base``). A new measurement is a module with a ``Measurement`` subclass
+and one line here.
+"""
+from sphflume.measure.base import Measurement
+from sphflume.measure.boards import BoardLog
+from sphflume.measure.forces import ForceLog
+from sphflume.measure.frames import Frames
+from sphflume.measure.gauges import PressureProbes, WaveGauges
+from sphflume.measure.overtopping import OvertoppingLog
+from sphflume.measure.profiles import VelocityProfiles
+
+TABLE: tuple[type[Measurement], ...] = (
+    Frames,            # particles_NNNN.vtu + particles.pvd, every time.output_interval
+    WaveGauges,        # gauges.csv
+    PressureProbes,    # pressure.csv (pressure_probes and face_probes)
+    ForceLog,          # forces.csv
+    VelocityProfiles,  # velocity.csv
+    OvertoppingLog,    # overtopping.csv
+    BoardLog,          # wavemakers.csv
+)
+
+
+def build(model, case, folder, skip=()) -> list[Measurement]:
+    """Every measurement of ``TABLE`` the case asks for, less those named in ``skip``."""
+    return [cls(model, case, folder) for cls in TABLE if cls.name not in skip and cls.wanted(case)]
+
+
+__all__ = ["TABLE", "Measurement", "build"]

@@ -19,18 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
-from sphflume.setup.faces import face_of
-from sphflume.engine.loops import pressure_field
+from sphflume.engine.particles import FLUID
 from sphflume.io.output import CsvLog, read_series
+from sphflume.measure.base import Measurement
 from sphflume.measure.sampling import bin_means
-
-
-def solid_force(sim, solid: int) -> tuple[float, float]:
-    """(Fx, Fz) [N/m] of the fluid on ``case.solids[solid]`` at the last force evaluation."""
-    p, r = sim.particles, sim.rates
-    mine = p.solid == solid
-    m = sim.params.mass
-    return float(m * r.ax[mine].sum()), float(m * r.az[mine].sum())
+from sphflume.setup.faces import face_of
+from sphflume.engine.particles import FLUID
 
 
 def column_means(q, s, p, offset, dq, edges):
@@ -43,8 +37,7 @@ def column_means(q, s, p, offset, dq, edges):
 class SamplingColumn:
     """The sampling-volume force on one face (see the module docstring)."""
 
-    def __init__(self, sim, k: int, probe):
-        case = sim.case
+    def __init__(self, case, k: int, probe):
         self.face = f = face_of(case, f"forces[{k}].face", probe.solid, probe.face)
         dx, dz = case.resolution.dx, case.resolution.spacing_z
         self.offset = probe.offset if probe.offset is not None else dx
@@ -56,47 +49,52 @@ class SamplingColumn:
         n = max(1, int(round((s1 - s0) / ds)))
         self.edges = np.linspace(s0, s1, n + 1)
         self.extrapolate = probe.extrapolate is not False
-        self._p = np.zeros(sim.particles.n)
 
-    def pressures(self, sim) -> np.ndarray:
+    def pressures(self, model) -> np.ndarray:
         """Pressure [Pa] the face carries at each box along it."""
-        p, f = sim.particles, self.face
-        pressure_field(sim.params, p.rho, self._p)
-        fl = p.kind == 0
+        p, f = model.particles, self.face
+        fl = p.kind == FLUID
         rx, rz = p.x[fl] - f.a[0], p.z[fl] - f.a[1]
         q = rx * f.n[0] + rz * f.n[1]
         s = rx * f.t[0] + rz * f.t[1]
-        pr = self._p[fl]
+        pr = model.pressure()[fl]
         p1 = column_means(q, s, pr, self.offset, self.dq, self.edges)
         if self.extrapolate:
             p2 = column_means(q, s, pr, 2.0 * self.offset, self.dq, self.edges)
             p1 = np.where(np.isfinite(p2), 2.0 * p1 - p2, p1)
         return np.nan_to_num(p1, nan=0.0)
 
-    def force(self, sim) -> tuple[float, float]:
+    def force(self, model) -> tuple[float, float]:
         """(Fx, Fz) [N/m] on the face: Σ p̄ Δs along −n (eqs 5-1, 5-2)."""
-        F = float(np.sum(self.pressures(sim) * np.diff(self.edges)))
+        F = float(np.sum(self.pressures(model) * np.diff(self.edges)))
         return -F * self.face.n[0], -F * self.face.n[1]
 
 
-class ForceLog:
+class ForceLog(Measurement):
     """Writes ``forces.csv``: t [s], then Fx and Fz [N] of each force probe (per metre width,
     times the probe's ``width``)."""
+    name = "forces"
 
-    def __init__(self, sim, probes, folder: Path):
-        self.probes = probes
-        self.columns = [SamplingColumn(sim, k, pr) if pr.method == "sampling" else None
+    @classmethod
+    def wanted(cls, case):
+        return bool(case.forces)
+
+    def __init__(self, model, case, folder: Path):
+        super().__init__(model, case, folder)
+        self.interval = case.interval("force")
+        self.probes = probes = case.forces
+        self.columns = [SamplingColumn(case, k, pr) if pr.method == "sampling" else None
                         for k, pr in enumerate(probes)]
-        self.log = CsvLog(Path(folder) / "forces.csv", [f"{p.name}_{c}" for p in probes for c in ("Fx", "Fz")])
+        self.log = CsvLog(self.folder / "forces.csv", [f"{p.name}_{c}" for p in probes for c in ("Fx", "Fz")])
 
-    def __call__(self, sim) -> None:
+    def sample(self, model, t: float) -> None:
         vals = []
         for pr, col in zip(self.probes, self.columns):
-            fx, fz = solid_force(sim, pr.solid) if col is None else col.force(sim)
+            fx, fz = model.solid_force(pr.solid) if col is None else col.force(model)
             vals += [fx * pr.width, fz * pr.width]
-        self.log.row(sim.t, vals, ".4f")
+        self.log.row(t, vals, ".4f")
 
-    def close(self) -> None:
+    def close(self, model, t, status) -> None:
         self.log.close()
 
 

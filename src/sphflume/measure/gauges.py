@@ -2,9 +2,9 @@
 
 Pressure probes: first-order consistent kernel interpolation of the particles' pressures
 (``interpolation``: reproduces a linear field exactly even where the support is cut by a wall
-or the free surface, where a Shepard ratio reads the mean of the part it sees). With mDBC
-the sum runs over the boundary particles too (their pressure is the fluid's field extrapolated
-through the wall, ``mdbc``); with DBC over the fluid only. A probe with Σ Vⱼ W < 0.05 (dry)
+or the free surface, where a Shepard ratio reads the mean of the part it sees). Where the
+boundary treatment says so (mDBC) the sum runs over the boundary particles too (their pressure
+is the fluid's field extrapolated through the wall); with DBC over the fluid only. A probe with Σ Vⱼ W < 0.05 (dry)
 reads NaN. Points come from ``pressure_probes`` and from ``face_probes`` (``faces``).
 
 Wave gauges: free-surface elevation at a given x.
@@ -19,35 +19,37 @@ from pathlib import Path
 
 import numpy as np
 
-from sphflume.setup.case import CaseError
-from sphflume.physics.mdbc import WET_MIN
 from sphflume.io.output import CsvLog, read_series
+from sphflume.measure.base import Measurement
+from sphflume.setup.case import CaseError
 
 
-class WaveGauges:
+class WaveGauges(Measurement):
     """Gauges of a case, writing ``gauges.csv``: t [s], then the surface z [m] at each gauge."""
+    name = "gauges"
+    needs_refresh = True
 
-    def __init__(self, sim, gauges, folder: Path):
+    @classmethod
+    def wanted(cls, case):
+        return bool(case.gauges)
+
+    def __init__(self, model, case, folder: Path):
+        super().__init__(model, case, folder)
+        self.interval = case.interval("gauges")
+        gauges = case.gauges
         self.names = [g.name for g in gauges]
         self.x = np.array([g.x for g in gauges], float)
-        dz = sim.case.resolution.spacing_z
-        z0, z1 = sim.case.domain.z
+        dz = case.resolution.spacing_z
+        z0, z1 = case.domain.z
         self.zs = np.arange(z0, z1 + 0.25 * dz, 0.25 * dz)
         nz = self.zs.size
         self.px = np.repeat(self.x, nz)
         self.pz = np.tile(self.zs, self.x.size)
-        self._w = np.zeros(self.px.size)
-        self._wf = np.zeros(self.px.size)
-        self.log = CsvLog(Path(folder) / "gauges.csv", self.names)
+        self.log = CsvLog(self.folder / "gauges.csv", self.names)
 
-    def surface(self, sim) -> np.ndarray:
+    def surface(self, model) -> np.ndarray:
         """Surface elevation [m] at every gauge now (NaN where the gauge is dry)."""
-        sim.refresh()  # cell order and volumes of the particles as they are now
-        p, c, g = sim.particles, sim.cells, sim.cells.grid
-        sim.loops.interpolate(sim.params, self.px, self.pz, p.x, p.z, p.kind, sim.volumes(),
-                              p.rho, c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz,
-                              self._w, self._wf)
-        phi = self._w.reshape(self.x.size, self.zs.size)
+        phi = model.interpolate(self.px, self.pz, ("fraction",))["fraction"].reshape(self.x.size, self.zs.size)
         out = np.full(self.x.size, np.nan)
         for k in range(self.x.size):
             wet = np.nonzero(phi[k] >= 0.5)[0]
@@ -61,52 +63,52 @@ class WaveGauges:
                 out[k] = self.zs[i]
         return out
 
-    def __call__(self, sim) -> None:
+    def sample(self, model, t: float) -> None:
         """Sample every gauge and append the row (flushed: a run that stops keeps it)."""
-        self.log.row(sim.t, self.surface(sim), ".6f")
+        self.log.row(t, self.surface(model), ".6f")
 
-    def close(self) -> None:
+    def close(self, model, t, status) -> None:
         self.log.close()
 
 
-class PressureProbes:
+class PressureProbes(Measurement):
     """Pressure probes of a case, writing ``pressure.csv``: t [s], then p [Pa] at each probe."""
+    name = "pressure"
+    needs_refresh = True
 
-    def __init__(self, sim, probes, folder: Path):
+    @classmethod
+    def wanted(cls, case):
+        return bool(case.pressure_probes or case.face_probes)
+
+    def __init__(self, model, case, folder: Path):
         from sphflume.setup.faces import face_probe_points
+        super().__init__(model, case, folder)
+        self.interval = case.interval("pressure")
+        probes = case.pressure_probes
         self.names = [pr.name for pr in probes]
         px, pz = [pr.x for pr in probes], [pr.z for pr in probes]
-        for k in range(len(sim.case.face_probes)):
-            names, fx, fz = face_probe_points(sim.case, k)
+        for k in range(len(case.face_probes)):
+            names, fx, fz = face_probe_points(case, k)
             self.names += names
             px += list(fx)
             pz += list(fz)
-        (x0, x1), (z0, z1) = sim.case.domain.x, sim.case.domain.z
+        (x0, x1), (z0, z1) = case.domain.x, case.domain.z
         for name, x, z in zip(self.names, px, pz):
             if not (x0 <= x <= x1 and z0 <= z <= z1):
-                raise CaseError(sim.case.source, "face_probes", f"probe {name} at ({x:.4g}, {z:.4g}) is outside the domain")
+                raise CaseError(case.source, "face_probes", f"probe {name} at ({x:.4g}, {z:.4g}) is outside the domain")
         self.px = np.array(px, float)
         self.pz = np.array(pz, float)
-        self.with_boundary = sim.mdbc
-        self._out = np.zeros(self.px.size)
-        self._p = np.zeros(sim.particles.n)
-        self.log = CsvLog(Path(folder) / "pressure.csv", self.names)
+        self.log = CsvLog(self.folder / "pressure.csv", self.names)
 
-    def pressure(self, sim) -> np.ndarray:
+    def pressure(self, model) -> np.ndarray:
         """Pressure [Pa] at every probe now."""
-        sim.refresh()
-        p, c, g = sim.particles, sim.cells, sim.cells.grid
-        sim.loops.pressure_field(sim.params, p.rho, self._p)
-        sim.loops.interpolate_linear(sim.params, self.px, self.pz, p.x, p.z, p.kind, sim.volumes(),
-                                     self._p, p.vx, p.vz, c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx,
-                                     g.ncz, self.with_boundary, WET_MIN, self._out)
-        return self._out.copy()
+        return model.interpolate(self.px, self.pz, ("pressure",))["pressure"]
 
-    def __call__(self, sim) -> None:
+    def sample(self, model, t: float) -> None:
         """Sample every probe and append the row (flushed)."""
-        self.log.row(sim.t, self.pressure(sim), ".3f")
+        self.log.row(t, self.pressure(model), ".3f")
 
-    def close(self) -> None:
+    def close(self, model, t, status) -> None:
         self.log.close()
 
 

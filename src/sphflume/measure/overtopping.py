@@ -14,36 +14,46 @@ from pathlib import Path
 import numpy as np
 
 from sphflume.io.output import CsvLog, read_series
+from sphflume.measure.base import Measurement
+from sphflume.engine.particles import FLUID
 
 
-class OvertoppingLog:
+class OvertoppingLog(Measurement):
     """Writes ``overtopping.csv``: t [s], then ``{name}_V`` [m³/m] and ``{name}_Q`` [m³/s/m]."""
+    name = "overtopping"
 
-    def __init__(self, sim, sections, folder: Path):
+    @classmethod
+    def wanted(cls, case):
+        return bool(case.overtopping)
+
+    def __init__(self, model, case, folder: Path):
+        super().__init__(model, case, folder)
+        self.interval = case.interval("overtopping")
+        sections = case.overtopping
         self.x = np.array([s.x for s in sections], float)
         self.names = [s.name for s in sections]
-        self.vol = sim.params.mass / sim.params.rho0
-        self.path = Path(folder) / "overtopping.csv"
+        self.vol = model.params.mass / model.params.rho0
+        self.path = self.folder / "overtopping.csv"
         self.log = CsvLog(self.path, [f"{n}_{c}" for n in self.names for c in ("V", "Q")])
         self.n0 = None
         self.t, self.V = [], []
 
-    def volumes(self, sim) -> np.ndarray:
-        p = sim.particles
-        xf = p.x[p.kind == 0]
+    def volumes(self, model) -> np.ndarray:
+        p = model.particles
+        xf = p.x[p.kind == FLUID]
         n = np.array([(xf > xc).sum() for xc in self.x], float)
         if self.n0 is None:
             self.n0 = n
         return (n - self.n0) * self.vol
 
-    def __call__(self, sim) -> None:
-        V = self.volumes(sim)
-        Q = (V - self.V[-1]) / (sim.t - self.t[-1]) if self.t and sim.t > self.t[-1] else np.zeros_like(V)
-        self.t.append(sim.t)
+    def sample(self, model, t: float) -> None:
+        V = self.volumes(model)
+        Q = (V - self.V[-1]) / (t - self.t[-1]) if self.t and t > self.t[-1] else np.zeros_like(V)
+        self.t.append(t)
         self.V.append(V)
-        self.log.row(sim.t, np.stack([V, Q], 1).ravel(), ".7g")
+        self.log.row(t, np.stack([V, Q], 1).ravel(), ".7g")
 
-    def close(self) -> None:
+    def close(self, model, t, status) -> None:
         self.log.close()
         if len(self.t) < 2:
             return

@@ -7,7 +7,9 @@ from pathlib import Path
 import numpy as np
 
 from sphflume.io.output import CsvLog
+from sphflume.measure.base import Measurement
 from sphflume.measure.sampling import bin_means
+from sphflume.engine.particles import FLUID
 
 
 def box_means(x, z, u, w, x0, x1, edges):
@@ -15,24 +17,32 @@ def box_means(x, z, u, w, x0, x1, edges):
     return bin_means((x >= x0) & (x < x1), z, edges, u, w)
 
 
-class VelocityProfiles:
+class VelocityProfiles(Measurement):
     """Writes ``velocity.csv``: t [s], then u and w [m/s] of every box of every profile
     (columns ``{name}_{k}_u``, ``{name}_{k}_w``, box k = 1 at the bottom; NaN where empty)."""
+    name = "velocity"
 
-    def __init__(self, sim, profiles, folder: Path):
-        self.profiles = profiles
-        dx = sim.case.resolution.dx
+    @classmethod
+    def wanted(cls, case):
+        return bool(case.velocity_profiles)
+
+    def __init__(self, model, case, folder: Path):
+        super().__init__(model, case, folder)
+        self.interval = case.interval("velocity")
+        self.profiles = profiles = case.velocity_profiles
+        dx = case.resolution.dx
         self.boxes = []
         cols = []
         for vp in profiles:
             half = 0.5 * (vp.width if vp.width is not None else 2.0 * dx)
             self.boxes.append((vp.x - half, vp.x + half, np.linspace(vp.z[0], vp.z[1], vp.boxes + 1)))
             cols += [f"{vp.name}_{k + 1}_{c}" for k in range(vp.boxes) for c in ("u", "w")]
-        self.log = CsvLog(Path(folder) / "velocity.csv", cols)
+        self.log = CsvLog(self.folder / "velocity.csv", cols)
 
-    def sample(self, sim) -> np.ndarray:
-        p = sim.particles
-        fl = p.kind == 0
+    def profiles_now(self, model) -> np.ndarray:
+        """Mean u, w [m/s] of every box now."""
+        p = model.particles
+        fl = p.kind == FLUID
         x, z, u, w = p.x[fl], p.z[fl], p.vx[fl], p.vz[fl]
         out = []
         for x0, x1, edges in self.boxes:
@@ -40,8 +50,8 @@ class VelocityProfiles:
             out.append(np.stack([mu, mw], 1).ravel())
         return np.concatenate(out)
 
-    def __call__(self, sim) -> None:
-        self.log.row(sim.t, self.sample(sim), ".5f")
+    def sample(self, model, t: float) -> None:
+        self.log.row(t, self.profiles_now(model), ".5f")
 
-    def close(self) -> None:
+    def close(self, model, t, status) -> None:
         self.log.close()

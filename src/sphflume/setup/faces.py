@@ -15,88 +15,13 @@ import math
 
 import numpy as np
 
-from sphflume.setup.case import Beach, CaissonOnMound, CaseError, Seawall, SolidBox, SolidPolygon, Tank, Wall
-from sphflume.setup.structures import polygons
-
-
-class Face:
-    """A straight face: ends a, b [m], outward unit normal n and unit tangent t."""
-
-    def __init__(self, a, b, n):
-        self.a = np.asarray(a, float)
-        self.b = np.asarray(b, float)
-        self.length = float(np.hypot(*(self.b - self.a)))
-        self.t = (self.b - self.a) / self.length
-        self.n = np.asarray(n, float)
-
-    @property
-    def angle(self) -> float:
-        """φ [rad]: the face's inclination to the horizontal (thesis eqs 5-4, 5-5)."""
-        return math.atan2(abs(self.t[1]), abs(self.t[0]))
-
-    def point_at(self, s):
-        """Points at distance s [m] from a along the face."""
-        s = np.asarray(s, float)
-        return self.a[0] + s * self.t[0], self.a[1] + s * self.t[1]
-
-
-def _outward(a, b, poly) -> tuple[float, float]:
-    """The normal of edge a → b that points out of the polygon."""
-    from sphflume.setup.geometry import points_in_polygon
-    ex, ez = b[0] - a[0], b[1] - a[1]
-    L = math.hypot(ex, ez)
-    n = (ez / L, -ex / L)
-    mx, mz = 0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])
-    eps = 1e-6 * max(L, 1e-3)
-    if points_in_polygon(np.array([mx + eps * n[0]]), np.array([mz + eps * n[1]]), poly)[0]:
-        n = (-n[0], -n[1])
-    return n
-
-
-def _edge(poly, i, j) -> Face:
-    a, b = poly[i], poly[j]
-    return Face(a, b, _outward(a, b, poly))
+from sphflume.setup.case import CaseError
+from sphflume.setup.shapes import Face  # noqa: F401  (the type faces are)
 
 
 def faces(solid) -> dict[str, Face]:
-    """The named faces of a solid."""
-    if isinstance(solid, Tank):
-        (x0, x1), (z0, z1) = solid.x, solid.z
-        all_ = {"left": Face((x0, z0), (x0, z1), (1, 0)), "right": Face((x1, z0), (x1, z1), (-1, 0)),
-                "bottom": Face((x0, z0), (x1, z0), (0, 1)), "top": Face((x0, z1), (x1, z1), (0, -1))}
-        return {k: v for k, v in all_.items() if k in solid.walls}
-    if isinstance(solid, (Wall, SolidBox)):
-        (x0, x1), (z0, z1) = solid.x, solid.z
-        out = {"left": Face((x0, z0), (x0, z1), (-1, 0)), "right": Face((x1, z0), (x1, z1), (1, 0)),
-               "bottom": Face((x0, z0), (x1, z0), (0, -1)), "top": Face((x0, z1), (x1, z1), (0, 1))}
-        if isinstance(solid, Wall):
-            return {"front": out["left"], "back": out["right"], "top": out["top"]}
-        return out
-    if isinstance(solid, Seawall):
-        tx, tz = solid.toe
-        back = tz if solid.back_z is None else solid.back_z
-        x1 = tx + solid.front_slope * (solid.crest_z - tz)
-        x2 = x1 + solid.crest_width
-        x3 = x2 + solid.back_slope * (solid.crest_z - back)
-        poly = polygons(solid)[0]
-        pts = [(tx, tz), (x1, solid.crest_z), (x2, solid.crest_z), (x3, back)]
-        return {name: Face(pts[k], pts[k + 1], _outward(pts[k], pts[k + 1], poly))
-                for k, name in enumerate(("front", "crest", "back"))}
-    if isinstance(solid, CaissonOnMound):
-        mound, box = polygons(solid)
-        # mound: toe, heel, back crest, front crest (structures.polygons); box: ccw from lower left
-        return {"front": _edge(box, 0, 3), "top": _edge(box, 3, 2), "back": _edge(box, 1, 2),
-                "mound_front": _edge(mound, 0, 3), "mound_crest": _edge(mound, 3, 2),
-                "mound_back": _edge(mound, 2, 1)}
-    if isinstance(solid, Beach):
-        prof = list(solid.points)
-        poly = polygons(solid)[0]
-        return {f"slope{k + 1}": Face(prof[k], prof[k + 1], _outward(prof[k], prof[k + 1], poly))
-                for k in range(len(prof) - 1)}
-    if isinstance(solid, SolidPolygon):
-        poly = list(solid.points)
-        return {f"edge{k + 1}": _edge(poly, k, (k + 1) % len(poly)) for k in range(len(poly))}
-    raise TypeError(type(solid).__name__)
+    """The named faces of a solid (each shape names its own: ``setup.case.schema``)."""
+    return solid.faces()
 
 
 def face_of(case, key: str, solid: int, name: str) -> Face:

@@ -13,12 +13,9 @@ import numpy as np
 
 from sphflume.physics import eos
 from sphflume.setup import walls, wavemakers
-from sphflume.setup.case import Case, CaseError, FluidBox, FluidPolygon, StillWater, Tank
-from sphflume.setup.structures import polygons
+from sphflume.setup.case import Case, CaseError
+from sphflume.engine.particles import FIXED, FLUID, MOVING
 
-FLUID = 0
-BOUNDARY = 1
-MOVING = 2  # boundary particles whose motion is prescribed (wavemaker boards)
 
 
 def boundary_layers(case: Case, support: float) -> int:
@@ -30,59 +27,9 @@ def boundary_layers(case: Case, support: float) -> int:
 
 # ---------------------------------------------------------------------------- point predicates
 
-def points_in_polygon(x: np.ndarray, z: np.ndarray, poly) -> np.ndarray:
-    """Even-odd ray casting, vectorised over points; points on an edge count as inside."""
-    p = np.asarray(poly, dtype=float)
-    inside = np.zeros(x.shape, bool)
-    on_edge = np.zeros(x.shape, bool)
-    for (xa, za), (xb, zb) in zip(p, np.roll(p, -1, axis=0)):
-        crosses = ((za > z) != (zb > z))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xc = xa + (z - za) * (xb - xa) / (zb - za)
-        inside ^= crosses & (x < xc)
-        on_edge |= _dist_segment(x, z, xa, za, xb, zb) < 1e-9
-    return inside | on_edge
-
-
-def _dist_segment(x, z, xa, za, xb, zb):
-    ex, ez = xb - xa, zb - za
-    L2 = ex * ex + ez * ez
-    t = np.clip(((x - xa) * ex + (z - za) * ez) / L2, 0.0, 1.0) if L2 > 0 else 0.0
-    return np.hypot(x - (xa + t * ex), z - (za + t * ez))
-
-
-def dist_to_polygon_edges(x, z, poly) -> np.ndarray:
-    p = np.asarray(poly, dtype=float)
-    d = np.full(x.shape, np.inf)
-    for (xa, za), (xb, zb) in zip(p, np.roll(p, -1, axis=0)):
-        d = np.minimum(d, _dist_segment(x, z, xa, za, xb, zb))
-    return d
-
-
 def inside_solid(solid, x, z, tol=1e-9) -> np.ndarray:
     """Whether points lie in the solid body (a tank: beyond one of its walls)."""
-    if isinstance(solid, Tank):
-        (x0, x1), (z0, z1) = solid.x, solid.z
-        w = set(solid.walls)
-        out = np.zeros(x.shape, bool)
-        if "left" in w:
-            out |= x < x0 - tol
-        if "right" in w:
-            out |= x > x1 + tol
-        if "bottom" in w:
-            out |= z < z0 - tol
-        if "top" in w:
-            out |= z > z1 + tol
-        return out
-    inside = np.zeros(x.shape, bool)
-    for poly in polygons(solid):
-        inside |= points_in_polygon(x, z, poly)
-    return inside
-
-
-def dist_to_solid(solid, x, z) -> np.ndarray:
-    """Distance [m] from points to the nearest edge of a (non-tank) solid's polygons."""
-    return np.min([dist_to_polygon_edges(x, z, p) for p in polygons(solid)], axis=0)
+    return solid.inside(x, z, tol)
 
 
 # ---------------------------------------------------------------------------- lattice
@@ -106,56 +53,6 @@ class Lattice:
         I, J = np.meshgrid(i, j, indexing="ij")
         I, J = I.ravel(), J.ravel()
         return I, J, self.x0 + (I + 0.5) * self.dx, self.z0 + (J + 0.5) * self.dz
-
-
-def _region_points(lat: Lattice, region, case: Case):
-    """Lattice indices and positions of a fluid region, with the free-surface level above each."""
-    eps = 1e-9
-    if isinstance(region, FluidBox):
-        # half-open box: a box [0, 1] holds exactly (1/dx) columns
-        I, J, X, Z = lat.points(region.x, region.z)
-        keep = (X < region.x[1] - eps) & (Z < region.z[1] - eps)
-        top = region.z[1]
-    elif isinstance(region, FluidPolygon):
-        p = np.asarray(region.points)
-        I, J, X, Z = lat.points((p[:, 0].min(), p[:, 0].max()), (p[:, 1].min(), p[:, 1].max()))
-        keep = points_in_polygon(X, Z, p) & (dist_to_polygon_edges(X, Z, p) > 1e-9)
-        top = float(p[:, 1].max())
-    else:  # StillWater
-        xr = region.x or case.domain.x
-        I, J, X, Z = lat.points(xr, (case.domain.z[0], region.level))
-        keep = (Z < region.level - eps)
-        for gate in case.gates:  # a closed gate holds water on one side only
-            keep &= ~((X > gate.x[0] - 0.5 * lat.dx) & (X < gate.x[1] + 0.5 * lat.dx)
-                      & (Z > gate.z[0] - 0.5 * lat.dz) & (Z < gate.z[1] + 0.5 * lat.dz))
-        for s in case.solids:
-            # every lattice point outside the solids is water: fluid and boundary particles then
-            # make one unbroken lattice, so a sloping face starts with no gap and no overlap
-            # (a clearance along a staircase face leaves a gap that the first steps slam shut)
-            keep &= ~inside_solid(s, X, Z)
-        top = region.level
-    return I[keep], J[keep], X[keep], Z[keep], top
-
-
-def _solid_points(lat: Lattice, s, layers: int):
-    """Lattice points of the boundary layers of one solid."""
-    tx, tz = layers * lat.dx, layers * lat.dz
-    if isinstance(s, Tank):
-        (x0, x1), (z0, z1) = s.x, s.z
-        w = set(s.walls)
-        I, J, X, Z = lat.points((x0 - tx, x1 + tx), (z0 - tz, z1 + tz))
-        keep = inside_solid(s, X, Z)
-        # only within the layer band, and never above the tank's top unless it has a lid
-        keep &= (X > x0 - tx) & (X < x1 + tx) & (Z > z0 - tz)
-        keep &= (Z < z1 + tz) if "top" in w else (Z < z1)
-        return I[keep], J[keep], X[keep], Z[keep]
-    out = []
-    for poly in polygons(s):
-        p = np.asarray(poly, float)
-        I, J, X, Z = lat.points((p[:, 0].min(), p[:, 0].max()), (p[:, 1].min(), p[:, 1].max()))
-        keep = points_in_polygon(X, Z, p) & (dist_to_polygon_edges(X, Z, p) < layers * max(lat.dx, lat.dz))
-        out.append((I[keep], J[keep], X[keep], Z[keep]))
-    return tuple(np.concatenate(c) for c in zip(*out))
 
 
 # ---------------------------------------------------------------------------- particles
@@ -182,18 +79,18 @@ def build_particles(case: Case, support: float, b: float):
     surfaces = []  # (x range, level) for the boundary densities
     for k, region in enumerate(case.fluid_regions):
         key = f"fluid_regions[{k}]"
-        I, J, X, Z, top = _region_points(lat, region, case)
+        I, J, X, Z, top = region.lattice_points(lat, case)
         if X.size == 0:
             raise CaseError(file, key, "region holds no particle at this resolution")
         if X.min() < dx0 or X.max() > dx1 or Z.min() < dz0 or Z.max() > dz1:
             raise CaseError(file, key, f"fluid lies outside the domain x={list(case.domain.x)}, z={list(case.domain.z)}")
-        if not isinstance(region, StillWater):
+        if not region.fills_around_solids:
             for s_i, s in enumerate(case.solids):
                 hit = inside_solid(s, X, Z)
                 if hit.any():
                     raise CaseError(file, key, f"fluid overlaps solids[{s_i}] ({s.type}) at "
                                     f"x={X[hit][0]:.4g}, z={Z[hit][0]:.4g}")
-        vx, vz = region.velocity if not isinstance(region, StillWater) else (0.0, 0.0)
+        vx, vz = region.velocity
         fl_ij.append(np.stack([I, J], 1)); fl_x.append(X); fl_z.append(Z)
         fl_vx.append(np.full(X.size, vx)); fl_vz.append(np.full(X.size, vz))
         fl_top.append(np.full(X.size, top))
@@ -207,7 +104,7 @@ def build_particles(case: Case, support: float, b: float):
     ftop = np.concatenate(fl_top)
 
     # boundary layers, de-duplicated where solids meet
-    b_ij = [np.stack(_solid_points(lat, s, layers)[:2], 1) for s in case.solids]
+    b_ij = [np.stack(s.band_points(lat, layers)[:2], 1) for s in case.solids]
     for s_i, arr in enumerate(b_ij):
         if arr.size == 0:
             raise CaseError(file, f"solids[{s_i}]", "solid produces no boundary particle at this resolution")
@@ -284,7 +181,7 @@ def build_particles(case: Case, support: float, b: float):
     rho_b = np.array([eos.hydrostatic_density(d, rho0, g, b, gamma) for d in depth_b])
 
     n_f, n_b = fx.size, bx.size
-    kind = np.concatenate([np.full(n_f, FLUID, np.int8), np.where(bodies >= 0, MOVING, BOUNDARY).astype(np.int8)])
+    kind = np.concatenate([np.full(n_f, FLUID, np.int8), np.where(bodies >= 0, MOVING, FIXED).astype(np.int8)])
     body = np.concatenate([np.full(n_f, -1, np.int16), bodies])
     x_all, z_all = np.concatenate([fx, bx]), np.concatenate([fz, bz])
     gox, goz, surface_of = walls.ghost_offsets(case, x_all, z_all, kind, body, inside_solid,
@@ -292,7 +189,7 @@ def build_particles(case: Case, support: float, b: float):
     # a fixed particle belongs to the solid whose exposed surface it lies behind (where
     # solids overlap, e.g. a seawall on a beach, the lattice point is shared)
     solid_all = np.concatenate([np.full(n_f, -1, np.int16), solid_of])
-    solid_all = np.where((kind == BOUNDARY) & (surface_of >= 0), surface_of, solid_all).astype(np.int16)
+    solid_all = np.where((kind == FIXED) & (surface_of >= 0), surface_of, solid_all).astype(np.int16)
     return {
         "x": x_all,
         "z": z_all,
@@ -320,13 +217,4 @@ def _board_retreat(wm, g: float) -> float | None:
 
 def fluid_depth(case: Case) -> float:
     """Depth H of the deepest fluid region [m], for c0 = coef_sound·√(g·H) (eq 3-33)."""
-    depths = []
-    for r in case.fluid_regions:
-        if isinstance(r, FluidBox):
-            depths.append(r.z[1] - r.z[0])
-        elif isinstance(r, FluidPolygon):
-            zs = [p[1] for p in r.points]
-            depths.append(max(zs) - min(zs))
-        else:
-            depths.append(r.level - case.domain.z[0])
-    return max(depths)
+    return max(r.depth(case) for r in case.fluid_regions)

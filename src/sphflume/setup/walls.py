@@ -14,55 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from sphflume.setup.case import Tank
-from sphflume.setup.structures import polygons
+from sphflume.setup.shapes import polygon_segments
+from sphflume.engine.particles import FIXED
 
 EPS = 1e-6  # [m] probe distance off a surface for the buried test
-
-
-def _tank_segments(t: Tank, reach: float = 0.0):
-    """(a, b, n) segments of a tank's walls, n the unit normal into the tank; a wall whose
-    neighbour is absent runs on by ``reach`` [m] (as far as its particle band)."""
-    (x0, x1), (z0, z1) = t.x, t.z
-    w = set(t.walls)
-    big = reach
-    # a wall whose neighbour wall is absent runs on (the particle band does too)
-    xa = x0 if "left" in w else x0 - big
-    xb = x1 if "right" in w else x1 + big
-    za = z0 if "bottom" in w else z0 - big
-    zb = z1 if "top" in w else z1 + big
-    segs = []
-    if "left" in w:
-        segs.append(((x0, za), (x0, zb), (1.0, 0.0)))
-    if "right" in w:
-        segs.append(((x1, za), (x1, zb), (-1.0, 0.0)))
-    if "bottom" in w:
-        segs.append(((xa, z0), (xb, z0), (0.0, 1.0)))
-    if "top" in w:
-        segs.append(((xa, z1), (xb, z1), (0.0, -1.0)))
-    return segs
-
-
-def _polygon_segments(poly):
-    """(a, b, n) edges of a counter-clockwise polygon, n the outward unit normal."""
-    p = [tuple(map(float, v)) for v in poly]
-    segs = []
-    for a, b in zip(p, p[1:] + p[:1]):
-        ex, ez = b[0] - a[0], b[1] - a[1]
-        L = np.hypot(ex, ez)
-        if L > 0:
-            segs.append((a, b, (ez / L, -ex / L)))
-    return segs
-
-
-def solid_segments(solid, reach: float = 0.0):
-    """Surface segments (a, b, n) of one solid, n pointing out of the solid."""
-    if isinstance(solid, Tank):
-        return _tank_segments(solid, reach)
-    out = []
-    for poly in polygons(solid):
-        out += _polygon_segments(poly)
-    return out
 
 
 def _exposed_pieces(segs, buried, step):
@@ -130,13 +85,13 @@ def ghost_offsets(case, x, z, kind, body, inside_solid, reach=np.inf):
         return np.zeros(px.shape, bool)
 
     run_on = 10.0 * max(case.resolution.dx, case.resolution.spacing_z)  # beyond any particle band
-    groups = [(kind == 1, [(*sg, k) for k, s in enumerate(fixed) for sg in solid_segments(s, run_on)], buried)]
+    groups = [(kind == FIXED, [(*sg, k) for k, s in enumerate(fixed) for sg in s.segments(run_on)], buried)]
     nwm = len(case.wavemakers)
     for k, wm in enumerate(case.wavemakers):
         groups.append((body == k, [((wm.x, wm.z[0]), (wm.x, wm.z[1]), (1.0, 0.0), -1)], never))
     for g_k, gate in enumerate(case.gates):
         box = [(gate.x[0], gate.z[0]), (gate.x[1], gate.z[0]), (gate.x[1], gate.z[1]), (gate.x[0], gate.z[1])]
-        groups.append((body == nwm + g_k, [(*sg, -1) for sg in _polygon_segments(box)], buried))
+        groups.append((body == nwm + g_k, [(*sg, -1) for sg in polygon_segments(box)], buried))
     for sel, segs, bur in groups:
         if not sel.any() or not segs:
             continue

@@ -1,21 +1,22 @@
-"""Case files: TOML, checked by a pydantic schema.
+"""The case schema: every section of a case file as a pydantic model, checked on load.
 
-A case file is read once, validated here, and from then on only the validated ``Case`` flows
-down the chain (case → particles → simulation → files). Every error names the file, the key
-and the reason, in one line: :class:`CaseError`.
+Each solid shape and fluid region describes its own geometry (``polygons()``, ``faces()``,
+``inside()``, ``segments()``, ``band_points()``; ``lattice_points()``, ``depth()``), from the
+plane shapes of ``setup.shapes``: the generator, the faces and the mDBC walls ask the shape
+instead of testing its type.
 """
 from __future__ import annotations
 
-import copy
 import math
-import tomllib
-from importlib import resources
-from pathlib import Path
-from typing import Annotated, Literal, Union
+from typing import Annotated, ClassVar, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+import numpy as np
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from sphflume.physics import diffusion, kernels, viscosity
+from sphflume.setup import shapes
+from sphflume.setup.shapes import Face, box, counter_clockwise, edge_face, outward
 
 Pair = tuple[float, float]
 KernelName = Literal[tuple(kernels.KERNELS)]  # type: ignore[valid-type]
@@ -113,12 +114,20 @@ class Scheme(_Strict):
     smagorinsky: float = Field(0.12, gt=0, description="SPS Smagorinsky constant Cs")
     blending: float = Field(0.0066, ge=0, description="SPS blending constant CI")
     cfl: float = Field(0.2, gt=0, le=1, description="CFL number ζ (eq 3-23)")
-    boundary: Literal["dbc", "mdbc"] = Field("dbc", description="dbc: boundary particles integrate "
-                                             "continuity (Crespo et al. 2007); mdbc: their density is "
-                                             "extrapolated from a ghost node in the fluid (English et al. 2021)")
+    boundary: str = Field("dbc", description="a boundary treatment of engine.boundaries.TREATMENTS: "
+                          "dbc: boundary particles integrate continuity (Crespo et al. 2007); mdbc: their "
+                          "density is extrapolated from a ghost node in the fluid (English et al. 2021)")
     wall_velocity: Literal["wall", "free_slip", "no_slip"] = Field(
         "free_slip", description="mDBC: the velocity fixed walls show the fluid (mdbc.SLIP_MODES)")
     precision: Literal["float64", "float32"] = "float64"
+
+    @field_validator("boundary")
+    @classmethod
+    def _known_boundary(cls, v):
+        from sphflume.engine import boundaries  # the registry; imported late: it is downstream
+        if v not in boundaries.TREATMENTS:
+            raise ValueError(f"unknown boundary treatment '{v}' (known: {', '.join(boundaries.names())})")
+        return v
 
     @model_validator(mode="after")
     def _options_belong(self):
@@ -159,6 +168,19 @@ class FluidBox(_Strict):
     z: Pair
     velocity: Pair = (0.0, 0.0)
     _check = field_validator("x", "z")(lambda v: _ordered(v))
+    fills_around_solids: ClassVar[bool] = False  # a solid inside it is an error, not a hole
+
+    def lattice_points(self, lat, case):
+        """Lattice indices and positions (I, J, X, Z) in the region, and its free-surface level."""
+        # half-open box: a box [0, 1] holds exactly (1/dx) columns
+        eps = 1e-9
+        I, J, X, Z = lat.points(self.x, self.z)
+        keep = (X < self.x[1] - eps) & (Z < self.z[1] - eps)
+        return I[keep], J[keep], X[keep], Z[keep], self.z[1]
+
+    def depth(self, case) -> float:
+        """Depth of the water [m] (for c0 = coef·√(gH))."""
+        return self.z[1] - self.z[0]
 
 
 def _polygon(points: list[Pair]) -> list[Pair]:
@@ -177,6 +199,17 @@ class FluidPolygon(_Strict):
     points: list[Pair]
     velocity: Pair = (0.0, 0.0)
     _check = field_validator("points")(lambda v: _polygon(v))
+    fills_around_solids: ClassVar[bool] = False
+
+    def lattice_points(self, lat, case):
+        p = np.asarray(self.points)
+        I, J, X, Z = lat.points((p[:, 0].min(), p[:, 0].max()), (p[:, 1].min(), p[:, 1].max()))
+        keep = shapes.points_in_polygon(X, Z, p) & (shapes.dist_to_polygon_edges(X, Z, p) > 1e-9)
+        return I[keep], J[keep], X[keep], Z[keep], float(p[:, 1].max())
+
+    def depth(self, case) -> float:
+        zs = [q[1] for q in self.points]
+        return max(zs) - min(zs)
 
 
 class StillWater(_Strict):
@@ -185,9 +218,69 @@ class StillWater(_Strict):
     level: float
     x: Pair | None = None
     _check = field_validator("x")(lambda v: v if v is None else _ordered(v))
+    velocity: ClassVar[Pair] = (0.0, 0.0)  # still
+    fills_around_solids: ClassVar[bool] = True
+
+    def lattice_points(self, lat, case):
+        eps = 1e-9
+        xr = self.x or case.domain.x
+        I, J, X, Z = lat.points(xr, (case.domain.z[0], self.level))
+        keep = (Z < self.level - eps)
+        for gate in case.gates:  # a closed gate holds water on one side only
+            keep &= ~((X > gate.x[0] - 0.5 * lat.dx) & (X < gate.x[1] + 0.5 * lat.dx)
+                      & (Z > gate.z[0] - 0.5 * lat.dz) & (Z < gate.z[1] + 0.5 * lat.dz))
+        for s in case.solids:
+            # every lattice point outside the solids is water: fluid and boundary particles then
+            # make one unbroken lattice, so a sloping face starts with no gap and no overlap
+            # (a clearance along a staircase face leaves a gap that the first steps slam shut)
+            keep &= ~s.inside(X, Z)
+        return I[keep], J[keep], X[keep], Z[keep], self.level
+
+    def depth(self, case) -> float:
+        return self.level - case.domain.z[0]
 
 
 FluidRegion = Annotated[Union[FluidBox, FluidPolygon, StillWater], Field(discriminator="type")]
+
+
+class _PolygonSolid(_Strict):
+    """A solid made of closed polygons (every shape but the tank): its point test, its
+    surface segments and its boundary band all follow from ``polygons()``."""
+
+    def polygons(self) -> list[list[Pair]]:
+        """The counter-clockwise polygons [m] that make up the solid."""
+        raise NotImplementedError
+
+    def faces(self) -> dict[str, Face]:
+        """The named faces of the solid (``setup.faces``)."""
+        raise NotImplementedError
+
+    def inside(self, x, z, tol=1e-9):
+        """Whether points lie in the solid body (on its edge counts as in)."""
+        out = np.zeros(np.shape(x), bool)
+        for poly in self.polygons():
+            out |= shapes.points_in_polygon(x, z, poly)
+        return out
+
+    def segments(self, reach: float = 0.0):
+        """Surface segments (a, b, n), n pointing out of the solid."""
+        return [sg for poly in self.polygons() for sg in shapes.polygon_segments(poly)]
+
+    def band_points(self, lat, layers: int):
+        """Lattice points (I, J, X, Z) of the solid's boundary layers: inside it, within
+        ``layers`` spacings of its surface."""
+        out = []
+        for poly in self.polygons():
+            p = np.asarray(poly, float)
+            I, J, X, Z = lat.points((p[:, 0].min(), p[:, 0].max()), (p[:, 1].min(), p[:, 1].max()))
+            keep = shapes.points_in_polygon(X, Z, p) & \
+                (shapes.dist_to_polygon_edges(X, Z, p) < layers * max(lat.dx, lat.dz))
+            out.append((I[keep], J[keep], X[keep], Z[keep]))
+        return tuple(np.concatenate(c) for c in zip(*out))
+
+    def area(self) -> float:
+        """Area of the cross-section [m²] (its polygons do not overlap)."""
+        return sum(abs(shapes.signed_area(p)) for p in self.polygons())
 
 
 class Tank(_Strict):
@@ -207,30 +300,110 @@ class Tank(_Strict):
             raise ValueError(f"walls named twice: {v}")
         return v
 
+    def polygons(self) -> list:
+        return []  # its walls are bands outside the box, not polygons
 
-class SolidBox(_Strict):
+    def faces(self) -> dict[str, Face]:
+        (x0, x1), (z0, z1) = self.x, self.z
+        all_ = {"left": Face((x0, z0), (x0, z1), (1, 0)), "right": Face((x1, z0), (x1, z1), (-1, 0)),
+                "bottom": Face((x0, z0), (x1, z0), (0, 1)), "top": Face((x0, z1), (x1, z1), (0, -1))}
+        return {k: v for k, v in all_.items() if k in self.walls}
+
+    def inside(self, x, z, tol=1e-9):
+        """Whether points lie beyond one of the tank's walls."""
+        (x0, x1), (z0, z1) = self.x, self.z
+        w = set(self.walls)
+        out = np.zeros(np.shape(x), bool)
+        if "left" in w:
+            out |= x < x0 - tol
+        if "right" in w:
+            out |= x > x1 + tol
+        if "bottom" in w:
+            out |= z < z0 - tol
+        if "top" in w:
+            out |= z > z1 + tol
+        return out
+
+    def segments(self, reach: float = 0.0):
+        """(a, b, n) segments of the walls, n the unit normal into the tank; a wall whose
+        neighbour is absent runs on by ``reach`` [m] (as far as its particle band)."""
+        (x0, x1), (z0, z1) = self.x, self.z
+        w = set(self.walls)
+        xa = x0 if "left" in w else x0 - reach
+        xb = x1 if "right" in w else x1 + reach
+        za = z0 if "bottom" in w else z0 - reach
+        zb = z1 if "top" in w else z1 + reach
+        segs = []
+        if "left" in w:
+            segs.append(((x0, za), (x0, zb), (1.0, 0.0)))
+        if "right" in w:
+            segs.append(((x1, za), (x1, zb), (-1.0, 0.0)))
+        if "bottom" in w:
+            segs.append(((xa, z0), (xb, z0), (0.0, 1.0)))
+        if "top" in w:
+            segs.append(((xa, z1), (xb, z1), (0.0, -1.0)))
+        return segs
+
+    def band_points(self, lat, layers: int):
+        (x0, x1), (z0, z1) = self.x, self.z
+        tx, tz = layers * lat.dx, layers * lat.dz
+        I, J, X, Z = lat.points((x0 - tx, x1 + tx), (z0 - tz, z1 + tz))
+        keep = self.inside(X, Z)
+        # only within the layer band, and never above the tank's top unless it has a lid
+        keep &= (X > x0 - tx) & (X < x1 + tx) & (Z > z0 - tz)
+        keep &= (Z < z1 + tz) if "top" in self.walls else (Z < z1)
+        return I[keep], J[keep], X[keep], Z[keep]
+
+
+def _box_faces(x, z) -> dict[str, Face]:
+    (x0, x1), (z0, z1) = x, z
+    return {"left": Face((x0, z0), (x0, z1), (-1, 0)), "right": Face((x1, z0), (x1, z1), (1, 0)),
+            "bottom": Face((x0, z0), (x1, z0), (0, -1)), "top": Face((x0, z1), (x1, z1), (0, 1))}
+
+
+class SolidBox(_PolygonSolid):
     type: Literal["box"]
     x: Pair
     z: Pair
     _check = field_validator("x", "z")(lambda v: _ordered(v))
 
+    def polygons(self):
+        return [box(self.x[0], self.x[1], self.z[0], self.z[1])]
 
-class SolidPolygon(_Strict):
+    def faces(self):
+        return _box_faces(self.x, self.z)
+
+
+class SolidPolygon(_PolygonSolid):
     """A solid body (beach, seawall, wall) bounded by the polygon."""
     type: Literal["polygon"]
     points: list[Pair]
     _check = field_validator("points")(lambda v: _polygon(v))
 
+    def polygons(self):
+        return [list(self.points)]
 
-class Wall(_Strict):
+    def faces(self):
+        poly = list(self.points)
+        return {f"edge{k + 1}": edge_face(poly, k, (k + 1) % len(poly)) for k in range(len(poly))}
+
+
+class Wall(_PolygonSolid):
     """A vertical wall: faces at x[0] and x[1], from z[0] up to its crest z[1]."""
     type: Literal["wall"]
     x: Pair
     z: Pair
     _check = field_validator("x", "z")(lambda v: _ordered(v))
 
+    def polygons(self):
+        return [box(self.x[0], self.x[1], self.z[0], self.z[1])]
 
-class Seawall(_Strict):
+    def faces(self):
+        out = _box_faces(self.x, self.z)
+        return {"front": out["left"], "back": out["right"], "top": out["top"]}
+
+
+class Seawall(_PolygonSolid):
     """Trapezoidal seawall: front face rising from the toe at ``front_slope`` (horizontal per
     vertical, 4 for 1:4) to the crest, a crest ``crest_width`` wide, a back face falling at
     ``back_slope`` to ``back_z``; the body reaches down to ``base_z`` (into a beach under it)."""
@@ -252,8 +425,32 @@ class Seawall(_Strict):
             raise ValueError(f"base_z = {self.base_z} must not be above the toe or back level")
         return self
 
+    def profile(self) -> list[Pair]:
+        """Toe, top of the front face, end of the crest, foot of the back face [m]."""
+        tx, tz = self.toe
+        back = tz if self.back_z is None else self.back_z
+        x1 = tx + self.front_slope * (self.crest_z - tz)       # top of the front face
+        x2 = x1 + self.crest_width                              # end of the crest
+        x3 = x2 + self.back_slope * (self.crest_z - back)       # foot of the back face
+        return [(tx, tz), (x1, self.crest_z), (x2, self.crest_z), (x3, back)]
 
-class Beach(_Strict):
+    def polygons(self):
+        pts = self.profile()
+        (tx, tz), (x3, back) = pts[0], pts[3]
+        base = min(tz, back) if self.base_z is None else self.base_z
+        if base < back - 1e-12:
+            pts.append((x3, base))
+        if base < tz - 1e-12:
+            pts.append((tx, base))
+        return [counter_clockwise(pts)]
+
+    def faces(self):
+        poly, pts = self.polygons()[0], self.profile()
+        return {name: Face(pts[k], pts[k + 1], outward(pts[k], pts[k + 1], poly))
+                for k, name in enumerate(("front", "crest", "back"))}
+
+
+class Beach(_PolygonSolid):
     """Piecewise-linear bed profile through ``points`` (x increasing), solid down to ``base_z``."""
     type: Literal["beach"]
     points: list[Pair] = Field(min_length=2)
@@ -267,6 +464,15 @@ class Beach(_Strict):
         if self.base_z >= min(p[1] for p in self.points):
             raise ValueError(f"base_z = {self.base_z} must be below every profile point")
         return self
+
+    def polygons(self):
+        prof = list(self.points)
+        return [counter_clockwise([(prof[0][0], self.base_z), (prof[-1][0], self.base_z)] + prof[::-1])]
+
+    def faces(self):
+        prof, poly = list(self.points), self.polygons()[0]
+        return {f"slope{k + 1}": Face(prof[k], prof[k + 1], outward(prof[k], prof[k + 1], poly))
+                for k in range(len(prof) - 1)}
 
 
 class Mound(_Strict):
@@ -284,7 +490,7 @@ class CaissonBox(_Strict):
     height: float = Field(gt=0)
 
 
-class CaissonOnMound(_Strict):
+class CaissonOnMound(_PolygonSolid):
     """A rectangular caisson standing on the crest of a trapezoidal (impermeable) mound."""
     type: Literal["caisson"]
     mound: Mound
@@ -298,6 +504,22 @@ class CaissonOnMound(_Strict):
             raise ValueError(f"caisson [{c.x}, {c.x + c.width}] does not stand on the mound crest "
                              f"[{c0}, {c0 + m.crest_width}]")
         return self
+
+    def polygons(self):
+        """The mound (toe, heel, back crest, front crest) and the caisson box."""
+        m, c = self.mound, self.caisson
+        top = m.base_z + m.height
+        c0 = m.toe_x + m.front_slope * m.height
+        c1 = c0 + m.crest_width
+        mound = [(m.toe_x, m.base_z), (c1 + m.back_slope * m.height, m.base_z), (c1, top), (c0, top)]
+        return [mound, box(c.x, c.x + c.width, top, top + c.height)]
+
+    def faces(self):
+        mound, bx = self.polygons()
+        # box: counter-clockwise from its lower-left corner
+        return {"front": edge_face(bx, 0, 3), "top": edge_face(bx, 3, 2), "back": edge_face(bx, 1, 2),
+                "mound_front": edge_face(mound, 0, 3), "mound_crest": edge_face(mound, 3, 2),
+                "mound_back": edge_face(mound, 2, 1)}
 
 
 Solid = Annotated[Union[Tank, SolidBox, SolidPolygon, Wall, Seawall, Beach, CaissonOnMound],
@@ -572,152 +794,3 @@ class Case(_Strict):
         """Sampling interval [s] of one kind of measurement (its own, else gauge_interval)."""
         own = None if what == "gauges" else getattr(self, f"{what}_interval")
         return own if own is not None else self.gauge_interval
-
-
-# ----------------------------------------------------------------------------------------------
-# Loading
-
-def builtin_cases() -> dict[str, str]:
-    """Built-in case names → their one-line description."""
-    out = {}
-    for entry in sorted(resources.files("sphflume.cases").iterdir(), key=lambda p: p.name):
-        if entry.name.endswith(".toml"):
-            raw = tomllib.loads(entry.read_text())
-            out[entry.name[:-5]] = raw.get("description", "")
-    return out
-
-
-def _format_loc(loc: tuple, raw: dict) -> str:
-    """Turn a pydantic error location into a dotted key, dropping union tags."""
-    parts: list[str] = []
-    node = raw
-    for item in loc:
-        if isinstance(item, int):
-            parts.append(f"[{item}]")
-            node = node[item] if isinstance(node, list) and item < len(node) else None
-            continue
-        if isinstance(node, dict) and item not in node and node.get("type") == item:
-            continue  # the discriminator tag pydantic inserts for tagged unions
-        parts.append(("." if parts else "") + str(item))
-        node = node.get(item) if isinstance(node, dict) else None
-    return "".join(parts)
-
-
-def _apply_overrides(raw: dict, overrides: dict | None, file: str) -> dict:
-    """Set dotted keys; a number selects a list item: ``wavemakers.0.x``."""
-    raw = copy.deepcopy(raw)
-    for dotted, value in (overrides or {}).items():
-        keys = dotted.split(".")
-        node = raw
-        for k in keys[:-1]:
-            if isinstance(node, list):
-                if not (k.isdigit() and int(k) < len(node)):
-                    raise CaseError(file, dotted, f"'{k}' is not an index of that list (0…{len(node) - 1})")
-                node = node[int(k)]
-            else:
-                node = node.setdefault(k, {})
-            if not isinstance(node, (dict, list)):
-                raise CaseError(file, dotted, "cannot override inside a non-table value")
-        last = keys[-1]
-        if isinstance(node, list):
-            if not (last.isdigit() and int(last) < len(node)):
-                raise CaseError(file, dotted, f"'{last}' is not an index of that list (0…{len(node) - 1})")
-            node[int(last)] = value
-        elif value == UNSET:
-            node.pop(last, None)
-        else:
-            node[last] = value
-    return raw
-
-
-#: An override value that removes the key (a variant that drops an option of the base case).
-UNSET = "__unset__"
-
-
-#: Variant groups a case file may define: tables of dotted overrides, picked by name.
-VARIANT_GROUPS = ("resolutions", "schemes", "domains")
-
-
-def _apply_variants(raw: dict, chosen: dict | None, file: str) -> dict:
-    """Pop the variant tables ([resolutions.preview], [schemes.thesis], …) and apply the chosen
-    ones (a group's first variant when none is chosen); unknown names are a CaseError."""
-    raw = dict(raw)
-    chosen = dict(chosen or {})
-    applied = {}
-    for group in VARIANT_GROUPS:
-        table = raw.pop(group, None)
-        want = chosen.pop(group, None)
-        if table is None:
-            if want is not None:
-                raise CaseError(file, group, f"this case defines no {group} (asked for '{want}')")
-            continue
-        if not isinstance(table, dict) or not table or not all(isinstance(v, dict) for v in table.values()):
-            raise CaseError(file, group, "must be tables of dotted overrides, e.g. [resolutions.preview]")
-        name = want if want is not None else next(iter(table))
-        if name not in table:
-            raise CaseError(file, group, f"no variant '{name}' (this case has: {', '.join(table)})")
-        raw = _apply_overrides(raw, table[name], f"{file} [{group}.{name}]")
-        applied[group] = name
-    if chosen:
-        raise CaseError(file, next(iter(chosen)), f"not a variant group (groups: {', '.join(VARIANT_GROUPS)})")
-    if applied:
-        raw["variants"] = applied
-    return raw
-
-
-def case_from_dict(raw: dict, file: str = "<memory>", overrides: dict | None = None,
-                   variants: dict | None = None) -> Case:
-    """Validate a raw case dictionary (as read from TOML); raise :class:`CaseError` if wrong.
-
-    ``variants`` picks, per group (``VARIANT_GROUPS``), one of the case's variant tables,
-    applied before ``overrides``."""
-    raw = _apply_variants(raw, variants, file)
-    raw = _apply_overrides(raw, overrides, file)
-    if "source" in raw:
-        raise CaseError(file, "source", "reserved key; do not set it in a case file")
-    try:
-        return Case(**raw, source=str(file))
-    except ValidationError as err:
-        e = err.errors()[0]
-        key = _format_loc(e["loc"], raw)
-        msg = e["msg"].removeprefix("Value error, ")
-        if e["type"] == "extra_forbidden":
-            msg = "unknown key"
-        elif e["type"] == "missing":
-            msg = "required key is missing"
-        elif e["type"] in ("literal_error", "union_tag_invalid"):
-            msg = f"{msg} (got {e.get('input')!r})"
-        more = f" (and {len(err.errors()) - 1} more problem(s))" if len(err.errors()) > 1 else ""
-        raise CaseError(file, key, msg + more) from None
-    except TypeError as err:  # e.g. a top-level key given as a non-table
-        raise CaseError(file, "", str(err)) from None
-
-
-def load_case(name_or_path: str | Path, overrides: dict | None = None, variants: dict | None = None) -> Case:
-    """Load a built-in case by name, or a TOML case file by path, and validate it.
-
-    ``overrides`` maps dotted keys to values (``{"resolution.dx": 0.005}``), applied before
-    validation so that they are checked like the file itself.
-    """
-    text, file = _read(name_or_path)
-    try:
-        raw = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise CaseError(file, "", f"not valid TOML: {err}") from None
-    return case_from_dict(raw, file, overrides, variants)
-
-
-def _read(name_or_path: str | Path) -> tuple[str, str]:
-    p = Path(name_or_path)
-    if p.suffix == ".toml" or p.exists():
-        if not p.is_file():
-            raise CaseError(str(p), "", "no such case file")
-        try:
-            return p.read_text(encoding="utf-8"), str(p)
-        except (OSError, UnicodeDecodeError) as err:
-            raise CaseError(str(p), "", f"cannot read: {err}") from None
-    entry = resources.files("sphflume.cases") / f"{name_or_path}.toml"
-    if not entry.is_file():
-        known = ", ".join(builtin_cases())
-        raise CaseError(str(name_or_path), "", f"neither a case file nor a built-in case (built-in: {known})")
-    return entry.read_text(encoding="utf-8"), f"<built-in {name_or_path}>"

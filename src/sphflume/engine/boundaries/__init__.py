@@ -1,0 +1,65 @@
+"""Boundary treatments: what a wall's particles do in the SPH equations, one class per module,
+chosen by ``scheme.boundary`` through :data:`TREATMENTS` (as kernels are).
+
+A treatment is the only place that knows how its walls work. The model asks it:
+
+- ``extra_fields``: particle rows it carries (mDBC: the offset to each particle's ghost node);
+- ``setup(model, built)``: fill those rows from what the geometry built;
+- ``wall_state(model)``: after the equation-of-state pass and before the pair loop, set the
+  boundary particles' density, p/ρ², sound speed and volume (and, for a slip wall, velocity);
+- ``density_floor``: the integrators keep a boundary particle's integrated density at or above
+  it [kg/m³] (−∞: no clamp);
+- ``fluid_density_only``: the stability watch's density band applies to the fluid alone;
+- ``pressure_over_boundary``: interpolated pressures (probes) may sum over boundary particles,
+  whose pressure is then the fluid's own field continued through the wall.
+
+A new treatment is one module with a subclass of :class:`BoundaryTreatment` and a
+``@register("name")`` line; a case names it in ``scheme.boundary``.
+"""
+from __future__ import annotations
+
+import math
+
+TREATMENTS: dict[str, type] = {}
+
+
+def register(name: str):
+    """Class decorator: make a boundary treatment available to case files as ``name``."""
+    def deco(cls):
+        cls.name = name
+        TREATMENTS[name] = cls
+        return cls
+    return deco
+
+
+class BoundaryTreatment:
+    """The interface (see the module docstring); the defaults are a wall that does nothing."""
+    name = ""
+    extra_fields: tuple[str, ...] = ()
+    density_floor = -math.inf
+    fluid_density_only = False
+    pressure_over_boundary = False
+
+    def __init__(self, scheme):
+        self.scheme = scheme
+
+    def setup(self, model, built: dict) -> None:
+        """Fill this treatment's particle rows from the geometry's output ``built``."""
+
+    def wall_state(self, model) -> None:
+        """Set the boundary particles' state after the EoS pass (default: leave it)."""
+
+    def describe(self) -> dict:
+        return {"boundary": self.name}
+
+
+def get(scheme) -> BoundaryTreatment:
+    """The treatment ``scheme.boundary`` names, built for that scheme."""
+    return TREATMENTS[scheme.boundary](scheme)
+
+
+def names() -> tuple[str, ...]:
+    return tuple(TREATMENTS)
+
+
+from sphflume.engine.boundaries import dbc, mdbc  # noqa: E402,F401  (register the built-in ones)

@@ -1,0 +1,270 @@
+"""The model: the state of a flume and how it changes — particles, constants, cell list, compiled
+loops, the boundary treatment, the boards and the integrator. It knows nothing of time
+schedules, files or measurements (the driver, ``sphflume.simulation``, owns those).
+
+It offers:
+
+- ``evaluate()``: sort by cell, equation of state, wall state, pair loop → ``rates``;
+- ``refresh()``: sort and state between steps, for measurements (a no-op if already fresh);
+- ``interpolate(px, pz, fields)``: kernel interpolates at points, only the fields asked for;
+- ``pressure()``: every particle's pressure as of the last refresh (computed once per refresh);
+- ``solid_force(k)``: the fluid's force on solid k from the last evaluation;
+- ``advance(t, clip)``: one integrator step (and the damping zones) from time t.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from sphflume.engine import boundaries, integrators, loops
+from sphflume.engine.damping import DampingZones
+from sphflume.engine.neighbours import CellList, Grid, gather
+from sphflume.engine.particles import FLUID, ParticleSet
+from sphflume.engine.watch import Watch
+from sphflume.physics import eos, timestep
+from sphflume.physics.mdbc import WET_MIN
+from sphflume.setup import geometry, wavemakers
+from sphflume.setup.case import Case, CaseError
+
+#: Fields ``Model.interpolate`` can compute at points.
+#: fraction: Σ Vⱼ Wⱼ over the fluid (1 inside the water, ½ at the surface) [-];
+#: pressure: first-order consistent interpolate of p [Pa] (NaN where dry, Σ VW < ``WET_MIN``).
+INTERPOLATED = ("fraction", "pressure")
+
+
+@dataclass
+class Rates:
+    """Rates of the last force evaluation: acceleration [m/s²], dρ/dt [kg/m³/s]."""
+    ax: np.ndarray
+    az: np.ndarray
+    drho: np.ndarray
+    a2max: float = 0.0
+    dt_cv: float = math.inf
+
+
+def speed_of_sound(case: Case) -> float:
+    """c0 [m/s]: given, or coef_sound·√(g·H) (eq 3-33)."""
+    if case.eos.c0 is not None:
+        return case.eos.c0
+    if case.fluid.gravity <= 0:
+        raise CaseError(case.source, "eos.coef_sound", "needs gravity > 0 (c0 = coef·√(gH)); give eos.c0 instead")
+    depth = case.eos.depth if case.eos.depth is not None else geometry.fluid_depth(case)
+    return case.eos.coef_sound * math.sqrt(case.fluid.gravity * depth)
+
+
+class Model:
+    """The particles of a validated case and the operations on them (module docstring)."""
+
+    def __init__(self, case: Case):
+        self.case = case
+        sch, fl, res = case.scheme, case.fluid, case.resolution
+        self.loops = loops.build(sch.kernel, sch.viscosity, sch.density_diffusion)
+        self.c0 = speed_of_sound(case)
+        b = eos.tait_b(fl.rho0, self.c0, fl.gamma)
+        built = geometry.build_particles(case, self.loops.support, b)
+        self.layers = built["layers"]
+        dtype = np.float32 if sch.precision == "float32" else np.float64
+        self.integrator = integrators.get(sch)
+        self.boundary = boundaries.get(sch)
+        self.particles = ParticleSet(built["x"], built["z"], built["vx"], built["vz"], built["rho"],
+                                     built["kind"], built["body"], built["solid"], dtype,
+                                     self.integrator.extra_fields + self.boundary.extra_fields)
+        laws = []
+        for k, spec in enumerate([*case.wavemakers, *case.gates]):
+            try:
+                laws.append(wavemakers.from_case(spec, fl.gravity, case.source))
+            except wavemakers.MotionFileError as err:
+                raise CaseError(case.source, f"wavemakers[{k}].file", str(err)) from None
+        self.boards = [law for law, _ in laws]
+        self._board_axis = [axis for _, axis in laws]
+        # rows: disp_x, disp_z, vel_x, vel_z, theta, omega, hinge_x, hinge_z (rigid motions)
+        self.board_motion = np.zeros((8, max(1, len(self.boards))))
+        self.integrator.init_state(self.particles)
+        self.damping = DampingZones(case.damping, self.integrator.velocity_rows) if case.damping else None
+        h = res.h
+        self.params = loops.Params(
+            h=h, mass=fl.rho0 * res.dx * res.spacing_z, rho0=fl.rho0, b=b, gamma=fl.gamma,
+            c0=self.c0, g=fl.gravity, alpha=sch.alpha_value, nu=fl.nu, eta2=0.01 * h * h,
+            delta=sch.delta_value if sch.density_diffusion != "none" else 0.0,
+            cs_sps=sch.smagorinsky, ci_sps=sch.blending, dp=min(res.dx, res.spacing_z),
+            r2max=(self.loops.support * h) ** 2)
+        self.boundary.setup(self, built)
+        p = self.particles
+        (x0, x1), (z0, z1) = case.domain.x, case.domain.z
+        grid = Grid.covering(min(x0, p.x.min()), max(x1, p.x.max()), min(z0, p.z.min()),
+                             max(z1, p.z.max()), self.loops.support * h)
+        self.cells = CellList(grid, p.n)
+        n = p.n
+        self.rates = Rates(np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(n, dtype))
+        self.pr2 = np.zeros(n, dtype)   # p/ρ² [Pa·m⁶/kg²]
+        self.cs = np.zeros(n, dtype)    # sound speed [m/s]
+        self.vol = np.zeros(n, dtype)   # m/ρ [m²]
+        self._p = np.zeros(n, dtype)    # pressure [Pa], on demand
+        m = n if self.loops.uses_sps else 1
+        self.tau = [np.zeros(m, dtype) for _ in range(3)]
+        self.keys_sorted = np.empty(n, np.uint32)
+        self.dt_cfl0 = sch.cfl * h / self.c0
+        st = case.stability
+        # a fluid particle has left only once it is past the boundary band: a wall that is not on
+        # a lattice line has its first layer up to dx beyond the domain edge, and water next to
+        # it may drift past the edge without going through anything
+        band = self.layers * max(res.dx, res.spacing_z)
+        self.watch = Watch(x0 - band, x1 + band, z0 - band, z1 + band, st.rho_min * fl.rho0, st.rho_max * fl.rho0,
+                           st.dt_min if st.dt_min is not None else 1e-3 * self.dt_cfl0, rho0=fl.rho0,
+                           fluid_density_only=self.boundary.fluid_density_only)
+        self.evaluations = 0
+        self.sorts = 0          # cell sorts so far (evaluations and refreshes)
+        self.refreshes = 0      # refreshes that did work (a fresh state is not refreshed again)
+        self._fresh = False     # sorted and state computed since the particles last moved
+        self._p_fresh = False   # self._p holds the pressure of the current state
+
+    # ------------------------------------------------------------------ evaluation
+
+    def _sort(self) -> np.ndarray:
+        p, c = self.particles, self.cells
+        perm = c.sort(p.x, p.z)
+        p.reorder(perm)
+        gather(c.keys, perm, self.keys_sorted)  # cell keys in the new order
+        self.sorts += 1
+        return perm
+
+    def _state(self) -> None:
+        loops.state_pass(self.params, self.particles.rho, self.pr2, self.cs, self.vol)
+        self.boundary.wall_state(self)
+        self._p_fresh = False
+
+    def evaluate(self) -> Rates:
+        """Sort the particles by cell, then compute every particle's rates."""
+        p, c, prm, r = self.particles, self.cells, self.params, self.rates
+        self._sort()  # the rates are about to be recomputed: no need to carry them along
+        self._state()
+        self._fresh = False  # the integrator moves the particles after this
+        keys = self.keys_sorted
+        txx, txz, tzz = self.tau
+        if self.loops.uses_sps:
+            self.loops.sps_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys,
+                                c.grid.ncx, txx, txz, tzz)
+        r.a2max, r.dt_cv = self.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.pr2,
+                                               self.cs, self.vol, txx, txz, tzz, c.cell_start, keys,
+                                               c.grid.ncx, r.ax, r.az, r.drho)
+        self.evaluations += 1
+        return r
+
+    def refresh(self) -> None:
+        """Sort the particles by cell and compute their pressure, sound speed and volume, for
+        measurements between steps. The last evaluation's rates are reordered with the
+        particles, so force measurements still see each particle's own values. A state that is
+        already fresh (nothing moved since) is not refreshed again."""
+        if self._fresh:
+            return
+        perm = self._sort()
+        r, buf = self.rates, self.pr2  # pr2 is recomputed below: free as a buffer
+        for name in ("ax", "az", "drho"):
+            gather(getattr(r, name), perm, buf)
+            getattr(r, name)[:] = buf
+        self._state()
+        self._fresh = True
+        self.refreshes += 1
+
+    def moved(self) -> None:
+        """Say that the particles have moved (after a step or an outside change)."""
+        self._fresh = False
+        self._p_fresh = False
+
+    def volumes(self) -> np.ndarray:
+        """Particle volumes m/ρ [m² per m width] as of the last refresh."""
+        return self.vol
+
+    def pressure(self) -> np.ndarray:
+        """Every particle's pressure [Pa] (eq 3-31) in the current order, computed once per state."""
+        if not self._p_fresh:
+            loops.pressure_field(self.params, self.particles.rho, self._p)
+            self._p_fresh = True
+        return self._p
+
+    def interpolate(self, px: np.ndarray, pz: np.ndarray, fields) -> dict[str, np.ndarray]:
+        """Kernel interpolates at the points (px, pz) [m] of the fields named (``INTERPOLATED``);
+        only those are computed. Refreshes the state first."""
+        unknown = [f for f in fields if f not in INTERPOLATED]
+        if unknown:
+            raise ValueError(f"cannot interpolate {unknown}; known: {INTERPOLATED}")
+        self.refresh()
+        p, c, g, prm = self.particles, self.cells, self.cells.grid, self.params
+        px = np.ascontiguousarray(px, np.float64)
+        pz = np.ascontiguousarray(pz, np.float64)
+        out = {}
+        if "fraction" in fields:
+            out["fraction"] = np.empty(px.size)
+            self.loops.fraction(prm, px, pz, p.x, p.z, p.kind, self.vol, c.cell_start, g.x0, g.z0,
+                                1.0 / g.cell, g.ncx, g.ncz, out["fraction"])
+        if "pressure" in fields:
+            out["pressure"] = np.empty(px.size)
+            self.loops.interpolate_linear(prm, px, pz, p.x, p.z, p.kind, self.vol, self.pressure(), p.vx, p.vz,
+                                          c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz,
+                                          self.boundary.pressure_over_boundary, WET_MIN, out["pressure"])
+        return out
+
+    def solid_force(self, solid: int) -> tuple[float, float]:
+        """(Fx, Fz) [N/m] of the fluid on ``case.solids[solid]`` at the last force evaluation:
+        the sum over its boundary particles of the reaction to the terms they exert (``loops``)."""
+        p, r = self.particles, self.rates
+        mine = p.solid == solid  # −1 for every particle that is not a fixed solid's
+        m = self.params.mass
+        return float(m * r.ax[mine].sum()), float(m * r.az[mine].sum())
+
+    # ------------------------------------------------------------------ motion
+
+    def move_boards(self, t: float) -> None:
+        """Put every wavemaker board where its law has it at time t [s]."""
+        if not self.boards:
+            return
+        m = self.board_motion
+        for k, law in enumerate(self.boards):
+            m[:, k] = 0.0
+            if self._board_axis[k] == "flap":
+                m[4, k] = law.angle(t)
+                m[5, k] = law.angular_velocity(t)
+                m[6, k], m[7, k] = law.hinge
+            else:
+                axis = 1 if self._board_axis[k] == "z" else 0  # row offset: x or z
+                m[axis, k] = law.displacement(t)
+                m[2 + axis, k] = law.velocity(t)
+        p = self.particles
+        integrators.move_boards(p.f, p.kind, p.body, *m)
+
+    def time_step(self) -> float:
+        """Δt from the last evaluation (eq 3-23) [s]."""
+        return timestep.cfl_step(self.case.scheme.cfl, self.params.h, math.sqrt(self.rates.a2max),
+                                 self.rates.dt_cv)
+
+    def advance(self, t: float, clip=None) -> tuple[float, float]:
+        """One step from time t [s]: the integrator's, then the damping zones'. ``clip`` maps
+        the CFL step to the step taken. Returns (step taken, CFL step) [s]."""
+        dt, dt_cfl = self.integrator.step(self, t, clip)
+        if self.damping:
+            self.damping(self.particles, dt)
+        self.moved()
+        return dt, dt_cfl
+
+    def check(self, t: float, step: int, dt: float) -> None:
+        """Raise ``watch.Unstable`` if the state or the step is unhealthy."""
+        self.watch.check(self.particles, t, step, dt)
+
+    def fluid_mass(self) -> float:
+        """Total fluid mass [kg per m width]."""
+        return self.particles.n_fluid * self.params.mass
+
+    def describe(self) -> dict:
+        p = self.particles
+        return {"particles": {"fluid": p.n_fluid, "boundary": p.n_boundary, "total": p.n,
+                              "boundary_layers": self.layers},
+                "parameters": self.params._asdict(),
+                "boundary": self.boundary.describe(),
+                "wavemakers": [b.describe() for b in self.boards],
+                "threads": numba.get_num_threads()}
+
+
+__all__ = ["Model", "Rates", "speed_of_sound", "FLUID"]
