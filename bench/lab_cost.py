@@ -31,7 +31,9 @@ _row_run = loops.row_run
 
 
 @nb.njit(parallel=True, cache=True)
-def _neighbour_counts(x, z, cell_start, keys, ncx, r2max, out):
+def _neighbour_counts(x, z, kind, cell_start, keys, ncx, r2max, out):
+    # the interactions the pair loop computes: a fluid particle with every neighbour, a
+    # boundary particle with its fluid neighbours only (DBC and mDBC alike)
     for i in nb.prange(x.size):
         key = np.int64(keys[i])
         cz = key // ncx
@@ -42,18 +44,19 @@ def _neighbour_counts(x, z, cell_start, keys, ncx, r2max, out):
             for j in range(j0, j1):
                 dx = x[i] - x[j]
                 dz = z[i] - z[j]
-                if j != i and dx * dx + dz * dz < r2max:
+                if j != i and dx * dx + dz * dz < r2max and (kind[i] == 0 or kind[j] == 0):
                     c += 1
         out[i] = c
 
 
 def mean_neighbours(model) -> float:
-    """Mean number of neighbours within the support, over every particle, in the current state."""
+    """Mean number of interactions per particle the pair loop computes (neighbours within the
+    support; for a boundary particle its fluid ones), in the current state."""
     model.moved()
     model.refresh()
     p, c = model.particles, model.cells
     out = np.zeros(p.n, np.int64)
-    _neighbour_counts(p.x, p.z, c.cell_start, model.keys_sorted, c.grid.ncx, model.params.r2max, out)
+    _neighbour_counts(p.x, p.z, p.kind, c.cell_start, model.keys_sorted, c.grid.ncx, model.params.r2max, out)
     return float(out.mean())
 
 
@@ -99,6 +102,7 @@ def main():
     ap.add_argument("--case", default="hsiao_lin2010")
     ap.add_argument("--resolution", default="thesis")
     ap.add_argument("--end-time", type=float, default=0.05)
+    ap.add_argument("--bench-end-time", type=float, default=0.02, help="the dam break's physical time [s]")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--repeats", type=int, default=1)
     ap.add_argument("--profile-steps", type=int, default=10)
@@ -119,7 +123,7 @@ def main():
     for k in range(a.repeats):
         rows["lab, every measurement"].append(one_run(lab, a.end_time, a.threads, True, f"{a.out}/all"))
         rows["lab, no measurement"].append(one_run(lab, a.end_time, a.threads, False, f"{a.out}/none"))
-        rows["dam break, lab scheme"].append(one_run(bench, a.end_time, a.threads, False, f"{a.out}/dambreak"))
+        rows["dam break, lab scheme"].append(one_run(bench, a.bench_end_time, a.threads, False, f"{a.out}/dambreak"))
     med = {name: {key: statistics.median([r[key] for r in runs]) for key in
                   ("particles", "steps", "evaluations_per_step", "neighbours", "wall_s",
                    "particle_steps_per_s", "pair_interactions_per_s", "sampling_s")}
@@ -129,15 +133,17 @@ def main():
               f"  neighbours {m['neighbours']:5.1f}  wall {m['wall_s']:7.2f} s  {m['particle_steps_per_s']:.3g} p-steps/s"
               f"  {m['pair_interactions_per_s']:.3g} pairs/s  sampling {m['sampling_s']:.2f} s")
     full, bare, db = (med[k] for k in rows)
-    cost = 1.0 - full["particle_steps_per_s"] / bare["particle_steps_per_s"]
+    # wall time for the same physical time: the landing steps the schedules add count as cost
+    cost = full["wall_s"] / bare["wall_s"] - 1.0
     per_pair = bare["pair_interactions_per_s"] / db["pair_interactions_per_s"]
-    print(f"measurements, boards and output cost {100 * cost:.1f} % of the run "
-          f"(sampling itself {100 * full['sampling_s'] / full['wall_s']:.1f} % of its wall time)")
+    print(f"measurements, boards and output cost {100 * cost:.1f} % more wall time than the bare model "
+          f"({full['steps'] - bare['steps']:.0f} steps more to land on the sampling instants; "
+          f"sampling itself {100 * full['sampling_s'] / full['wall_s']:.1f} % of its wall time)")
     print(f"lab case without measurements / dam break with its scheme, per pair interaction: {per_pair:.3f}")
     print("sampling time by measurement [s]:", {k: round(v, 3) for k, v in rows["lab, every measurement"][-1]["timing_s"].items()})
     prof = profile(lab, a.threads, a.profile_steps) if a.profile_steps else {}
     if prof:
-        print("profile, median ms per step:", prof)
+        print("profile, median ms (one evaluation's parts; 'step (all)' is a whole step):", prof)
     print(json.dumps({"case": a.case, "resolution": a.resolution, "end_time": a.end_time, "threads": a.threads,
                       "dambreak_dp": dp, "runs": rows, "medians": med, "measurement_cost": cost,
                       "per_pair_ratio": per_pair, "profile_ms": prof, "machine": platform.platform()}))

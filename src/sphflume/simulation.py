@@ -163,18 +163,23 @@ class Simulation:
             skip |= {cls.name for cls in measure.TABLE if cls.name != "frames"}
         self.measurements = measure.build(model, self.case, self.out_dir, skip)
         schedules = self._schedules()
+        status, diagnosis, details = "completed", "", {}
         t_compile = time.perf_counter()
         model.evaluate()  # compiles the loops, outside the timed stepping
+        evaluations0 = model.evaluations
+        sorts0, refreshes0 = model.sorts, model.refreshes
+        try:
+            model.check(0.0, 0, math.inf)  # the initial state itself
+            self._sample_due(schedules)  # t = 0, which also compiles the measurements' loops
+        except Unstable as err:
+            status, diagnosis, details = "unstable", err.diagnosis, err.details
         compile_s = time.perf_counter() - t_compile
-        evaluations0, sorts0, refreshes0 = model.evaluations, model.sorts, model.refreshes
-        status, diagnosis, details = "completed", "", {}
+        self.sample_s.clear()
         wall0 = time.perf_counter()
         with _progress(self.progress, self.case.name, self.end_time) as bar:
             last_bar = 0.0
             try:
-                model.check(0.0, 0, math.inf)  # the initial state itself
-                self._sample_due(schedules)
-                while self.t < self.end_time - SAME_INSTANT:
+                while status == "completed" and self.t < self.end_time - SAME_INSTANT:
                     target = min([self.end_time] + [s.next_t for s in schedules])
                     gap = target - self.t
                     dt, dt_cfl = model.advance(self.t, landing_rule(gap))
@@ -241,7 +246,7 @@ class Simulation:
                    "mean": self.t / self.steps if self.steps else None,
                    "cfl_min": self.dt_cfl_min if self.steps else None},
             "max_density_variation": model.watch.max_density_variation,
-            "compile_s": compile_s,
+            "compile_s": compile_s,  # the first evaluation and the samples at t = 0 (compiling their loops)
             "wall_s": wall,
             # where the wall time went: sampling (each measurement, callback and writer) and the rest
             "timing_s": {"sampling": sampling, "stepping": wall - sampling,

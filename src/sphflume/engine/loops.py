@@ -7,7 +7,10 @@ compile-time constants of the closure and LLVM inlines them.
 
 Particles must be sorted by cell (``neighbours``): the candidate neighbours of a particle in
 cell (ix, iz) are, for each of the rows iz−R … iz+R (R = ``neighbours.REACH``), the contiguous
-run ``cell_start[row + ix − R] : cell_start[row + ix + R + 1]``.
+run ``cell_start[row + ix − R] : cell_start[row + ix + R + 1]``. One neighbour walk
+(:func:`neighbour_walk`) does that for every loop; each loop gives it a *visit*, the work for
+one pair, which folds the pair into an accumulator tuple. Walk and visit are inlined into the
+loop by Numba (``inline="always"``), so the loop compiles as if written out by hand.
 """
 from __future__ import annotations
 
@@ -60,6 +63,37 @@ def row_run(cell_start, cx, cz, ncx, rz):
     return cell_start[row - R], cell_start[row + R + 1]
 
 
+def neighbour_walk(visit, fluid_only: bool):
+    """The neighbour walk for one kind of loop: ``walk(xi, zi, cx, cz, skip, r2max, x, z, kind,
+    cell_start, ncx, acc, data)`` calls ``acc = visit(acc, j, dx, dz, r2, data)`` for every
+    particle j ≠ skip within √r2max of (xi, zi) [m] (in cell (cx, cz)), with dx = xi − x[j],
+    dz = zi − z[j], r2 = dx² + dz²; fluid particles only if ``fluid_only``. Returns acc."""
+    @nb.njit(inline="always", **OPTS)
+    def walk(xi, zi, cx, cz, skip, r2max, x, z, kind, cell_start, ncx, acc, data):
+        for rz in range(-R, R + 1):
+            j0, j1 = row_run(cell_start, cx, cz, ncx, rz)
+            for j in range(j0, j1):
+                if fluid_only and kind[j] != FLUID:
+                    continue
+                dx = xi - x[j]
+                dz = zi - z[j]
+                r2 = dx * dx + dz * dz
+                if r2 >= r2max or j == skip:
+                    continue
+                acc = visit(acc, j, dx, dz, r2, data)
+        return acc
+    return walk
+
+
+@nb.njit(inline="always", **OPTS)
+def point_cell(px, pz, gx0, gz0, inv_cell, ncx, ncz):
+    """The cell (ix, iz) of a point [m], kept R cells inside the grid (whose edge cells hold no
+    particle), so that its walk never leaves the grid."""
+    ix = min(max(int(math.floor((px - gx0) * inv_cell)), R), ncx - 1 - R)
+    iz = min(max(int(math.floor((pz - gz0) * inv_cell)), R), ncz - 1 - R)
+    return ix, iz
+
+
 @nb.njit(parallel=True, **OPTS)
 def state_pass(prm, rho, pr2, cs, vol):
     """p/ρ² [Pa·m⁶/kg²] (eq 3-31), sound speed [m/s] and volume m/ρ [m²] of every particle."""
@@ -80,7 +114,8 @@ def pressure_field(prm, rho, p):
 
 @lru_cache(maxsize=None)
 def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
-    """Compile the loops of one scheme. Returns a namespace with ``interact`` and ``sps_pass``."""
+    """Compile the loops of one scheme. Returns a namespace with ``interact``, ``sps_pass``,
+    ``fraction``, ``interpolate_linear``, ``mdbc_pass`` and the kernel's ``support``."""
     kmod = kernels.get(kernel_name)
     vmod = viscosity.get(viscosity_name)
     dmod = diffusion.get(diffusion_name)
@@ -101,82 +136,55 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
             return 0.0, 0.0
         stress = None
 
-    @nb.njit(**OPTS)
-    def fluid_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs, vol, txx, txz, tzz, cell_start, key, ncx):
-        xi, zi, vxi, vzi, rhoi = x[i], z[i], vx[i], vz[i], rho[i]
-        pri, ci = pr2[i], cs[i]
+    # ---- fluid particle i: momentum (eq 3-13), continuity (3-12), δ-SPH, the viscous CFL rate
+    @nb.njit(inline="always", **OPTS)
+    def fluid_visit(acc, j, dx, dz, r2, d):
+        ax, az, dr, mu = acc
+        prm, vxi, vzi, rhoi, pri, ci, txi, tci, tzi, vx, vz, rho, kind, pr2, cs, vol, txx, txz, tzz = d
+        h = prm.h
+        fw = kf(math.sqrt(r2), h)
+        ir2 = 1.0 / (r2 + prm.eta2)
+        dvx = vxi - vx[j]
+        dvz = vzi - vz[j]
+        rhoj = rho[j]
+        volj = vol[j]
+        px, pz = pres_pair(pri, pr2[j], dx, dz, fw)
+        vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rhoj, ci, cs[j])
         if use_sps:
-            txi, tci, tzi = txx[i], txz[i], tzz[i]
+            sx, sz = stress_pair(txi, tci, tzi, txx[j], txz[j], tzz[j], rhoi, rhoj, fw, dx, dz)
         else:
-            txi = tci = tzi = 0.0
-        h, m = prm.h, prm.mass
-        ax = 0.0
-        az = 0.0
-        dr = 0.0
-        mu = 0.0
-        cz = key // ncx
-        cx = key - cz * ncx
-        for rz in range(-R, R + 1):
-            j0, j1 = row_run(cell_start, cx, cz, ncx, rz)
-            for j in range(j0, j1):
-                dx = xi - x[j]
-                dz = zi - z[j]
-                r2 = dx * dx + dz * dz
-                if r2 >= prm.r2max or j == i:
-                    continue
-                fw = kf(math.sqrt(r2), h)
-                ir2 = 1.0 / (r2 + prm.eta2)
-                dvx = vxi - vx[j]
-                dvz = vzi - vz[j]
-                rhoj = rho[j]
-                volj = vol[j]
-                px, pz = pres_pair(pri, pr2[j], dx, dz, fw)
-                vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rhoj, ci, cs[j])
-                if use_sps:
-                    sx, sz = stress_pair(txi, tci, tzi, txx[j], txz[j], tzz[j], rhoi, rhoj, fw, dx, dz)
-                else:
-                    sx = sz = 0.0
-                ax += m * (px + vxa + sx)
-                az += m * (pz + vza + sz)
-                dr += cont_pair(rhoi, volj, dvx, dvz, dx, dz, fw)
-                if kind[j] == FLUID:
-                    dr += diff_pair(prm, rhoi, rhoj, dz, r2, ir2, fw, volj)
-                mu = max(mu, cv_rate(h, dvx, dvz, dx, dz, ir2))
-        return ax, az - prm.g, dr, mu
-
-    @nb.njit(**OPTS)
-    def boundary_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs, vol, cell_start, key, ncx):
-        # DBC (Crespo et al. 2007): boundary particles obey continuity with the fluid around them.
-        # Also returned: the fluid's force on the particle per unit mass [m/s²], the reaction to
-        # the pressure and viscous terms it exerts on its fluid neighbours (eq 3-13, 3-29).
-        xi, zi, vxi, vzi, rhoi = x[i], z[i], vx[i], vz[i], rho[i]
-        pri, ci = pr2[i], cs[i]
+            sx = sz = 0.0
         m = prm.mass
-        dr = 0.0
-        fx = 0.0
-        fz = 0.0
-        cz = key // ncx
-        cx = key - cz * ncx
-        for rz in range(-R, R + 1):
-            j0, j1 = row_run(cell_start, cx, cz, ncx, rz)
-            for j in range(j0, j1):
-                if kind[j] != FLUID:
-                    continue
-                dx = xi - x[j]
-                dz = zi - z[j]
-                r2 = dx * dx + dz * dz
-                if r2 >= prm.r2max:
-                    continue
-                fw = kf(math.sqrt(r2), prm.h)
-                ir2 = 1.0 / (r2 + prm.eta2)
-                dvx = vxi - vx[j]
-                dvz = vzi - vz[j]
-                dr += cont_pair(rhoi, vol[j], dvx, dvz, dx, dz, fw)
-                px, pz = pres_pair(pri, pr2[j], dx, dz, fw)
-                vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rho[j], ci, cs[j])
-                fx += m * (px + vxa)
-                fz += m * (pz + vza)
+        ax += m * (px + vxa + sx)
+        az += m * (pz + vza + sz)
+        dr += cont_pair(rhoi, volj, dvx, dvz, dx, dz, fw)
+        if kind[j] == FLUID:
+            dr += diff_pair(prm, rhoi, rhoj, dz, r2, ir2, fw, volj)
+        mu = max(mu, cv_rate(h, dvx, dvz, dx, dz, ir2))
+        return ax, az, dr, mu
+
+    fluid_walk = neighbour_walk(fluid_visit, False)
+
+    # ---- boundary particle i (DBC; Crespo et al. 2007): continuity with the fluid around it, and
+    # the fluid's force on it per unit mass [m/s²], the reaction to the pressure and viscous terms
+    # it exerts on its fluid neighbours (eq 3-13, 3-29)
+    @nb.njit(inline="always", **OPTS)
+    def boundary_visit(acc, j, dx, dz, r2, d):
+        dr, fx, fz = acc
+        prm, vxi, vzi, rhoi, pri, ci, vx, vz, rho, pr2, cs, vol = d
+        fw = kf(math.sqrt(r2), prm.h)
+        ir2 = 1.0 / (r2 + prm.eta2)
+        dvx = vxi - vx[j]
+        dvz = vzi - vz[j]
+        dr += cont_pair(rhoi, vol[j], dvx, dvz, dx, dz, fw)
+        px, pz = pres_pair(pri, pr2[j], dx, dz, fw)
+        vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rho[j], ci, cs[j])
+        m = prm.mass
+        fx += m * (px + vxa)
+        fz += m * (pz + vza)
         return dr, fx, fz
+
+    boundary_walk = neighbour_walk(boundary_visit, True)
 
     @nb.njit(parallel=True, **OPTS)
     def interact(prm, x, z, vx, vz, rho, kind, pr2, cs, vol, txx, txz, tzz, cell_start, keys, ncx,
@@ -187,21 +195,45 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         a2max = 0.0
         dtcv = np.inf
         for i in nb.prange(x.size):
+            key = np.int64(keys[i])
+            cz = key // ncx
+            cx = key - cz * ncx
             if kind[i] == FLUID:
-                a_x, a_z, d, mu = fluid_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs, vol,
-                                                 txx, txz, tzz, cell_start, np.int64(keys[i]), ncx)
+                if use_sps:
+                    ti = (txx[i], txz[i], tzz[i])
+                else:
+                    ti = (0.0, 0.0, 0.0)
+                d = (prm, vx[i], vz[i], rho[i], pr2[i], cs[i], ti[0], ti[1], ti[2], vx, vz, rho, kind,
+                     pr2, cs, vol, txx, txz, tzz)
+                a_x, a_z, dr, mu = fluid_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start,
+                                              ncx, (0.0, 0.0, 0.0, 0.0), d)
+                a_z -= prm.g
                 ax[i] = a_x
                 az[i] = a_z
-                drho[i] = d
+                drho[i] = dr
                 a2max = max(a2max, a_x * a_x + a_z * a_z)
                 dtcv = min(dtcv, prm.h / (cs[i] + mu))
             else:
-                drho[i], ax[i], az[i] = boundary_particle(i, prm, x, z, vx, vz, rho, kind, pr2, cs, vol,
-                                                          cell_start, np.int64(keys[i]), ncx)
+                d = (prm, vx[i], vz[i], rho[i], pr2[i], cs[i], vx, vz, rho, pr2, cs, vol)
+                drho[i], ax[i], az[i] = boundary_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind,
+                                                      cell_start, ncx, (0.0, 0.0, 0.0), d)
         return a2max, dtcv
 
     sps_pass = None
     if use_sps:
+        # ---- SPS stress of a fluid particle from its SPH velocity gradient
+        @nb.njit(inline="always", **OPTS)
+        def gradient_visit(acc, j, dx, dz, r2, d):
+            uxx, uxz, uzx, uzz = acc
+            prm, vxi, vzi, vx, vz, rho = d
+            fw = kf(math.sqrt(r2), prm.h) * prm.mass / rho[j]
+            # ∂u/∂x ≈ Σ Vⱼ (uⱼ − uᵢ) ∂W/∂x = −Σ Vⱼ dv fw dx
+            dvx = vxi - vx[j]
+            dvz = vzi - vz[j]
+            return uxx - dvx * fw * dx, uxz - dvx * fw * dz, uzx - dvz * fw * dx, uzz - dvz * fw * dz
+
+        gradient_walk = neighbour_walk(gradient_visit, False)
+
         @nb.njit(parallel=True, **OPTS)
         def sps_pass(prm, x, z, vx, vz, rho, kind, cell_start, keys, ncx, txx, txz, tzz):
             """SPS stress of every fluid particle from its SPH velocity gradient."""
@@ -209,49 +241,51 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 if kind[i] != FLUID:
                     txx[i] = txz[i] = tzz[i] = 0.0
                     continue
-                xi, zi, vxi, vzi = x[i], z[i], vx[i], vz[i]
                 key = np.int64(keys[i])
                 cz = key // ncx
                 cx = key - cz * ncx
-                uxx = uxz = uzx = uzz = 0.0
-                for rz in range(-R, R + 1):
-                    j0, j1 = row_run(cell_start, cx, cz, ncx, rz)
-                    for j in range(j0, j1):
-                        dx = xi - x[j]
-                        dz = zi - z[j]
-                        r2 = dx * dx + dz * dz
-                        if r2 >= prm.r2max or j == i:
-                            continue
-                        fw = kf(math.sqrt(r2), prm.h) * prm.mass / rho[j]
-                        # ∂u/∂x ≈ Σ Vⱼ (uⱼ − uᵢ) ∂W/∂x = −Σ Vⱼ dv fw dx
-                        dvx = vxi - vx[j]
-                        dvz = vzi - vz[j]
-                        uxx -= dvx * fw * dx
-                        uxz -= dvx * fw * dz
-                        uzx -= dvz * fw * dx
-                        uzz -= dvz * fw * dz
+                uxx, uxz, uzx, uzz = gradient_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start,
+                                                   ncx, (0.0, 0.0, 0.0, 0.0), (prm, vx[i], vz[i], vx, vz, rho))
                 txx[i], txz[i], tzz[i] = stress(prm, rho[i], uxx, uxz, uzx, uzz)
+
+    # ---- fluid fraction at a point
+    @nb.njit(inline="always", **OPTS)
+    def fraction_visit(acc, j, dx, dz, r2, d):
+        prm, vol = d
+        return acc + kw(math.sqrt(r2), prm.h) * vol[j]
+
+    fraction_walk = neighbour_walk(fraction_visit, True)
 
     @nb.njit(parallel=True, **OPTS)
     def fraction(prm, px, pz, x, z, kind, vol, cell_start, gx0, gz0, inv_cell, ncx, ncz, out):
         """Fluid fraction Σ Vⱼ W over the fluid particles at points (px, pz) [m]: 1 inside the
         water, falling through ½ across the free surface."""
         for k in nb.prange(px.size):
-            ix = min(max(int(math.floor((px[k] - gx0) * inv_cell)), R), ncx - 1 - R)
-            iz = min(max(int(math.floor((pz[k] - gz0) * inv_cell)), R), ncz - 1 - R)
-            sw = 0.0
-            for rz in range(-R, R + 1):
-                j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
-                for j in range(j0, j1):
-                    if kind[j] != FLUID:
-                        continue
-                    dx = px[k] - x[j]
-                    dz = pz[k] - z[j]
-                    r2 = dx * dx + dz * dz
-                    if r2 >= prm.r2max:
-                        continue
-                    sw += kw(math.sqrt(r2), prm.h) * vol[j]
-            out[k] = sw
+            ix, iz = point_cell(px[k], pz[k], gx0, gz0, inv_cell, ncx, ncz)
+            out[k] = fraction_walk(px[k], pz[k], ix, iz, -1, prm.r2max, x, z, kind, cell_start, ncx,
+                                   0.0, (prm, vol))
+
+    # ---- the sums of first-order consistent interpolation at a point (``interpolation``)
+    @nb.njit(inline="always", **OPTS)
+    def moments_visit(acc, j, dx, dz, r2, d):
+        a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2_, su, sw = acc
+        prm, kind, vol, field, vx, vz, with_boundary = d
+        if kind[j] != FLUID and not with_boundary:
+            return acc
+        dx = -dx  # xⱼ − x_g
+        dz = -dz
+        r = math.sqrt(r2)
+        v = vol[j]
+        w = kw(r, prm.h) * v
+        fw = kf(r, prm.h) * v
+        wxg = -dx * fw  # Vⱼ ∇_g W(x_g − x_j)
+        wzg = -dz * fw
+        fj = field[j]
+        return (a00 + w, a01 + dx * w, a02 + dz * w, a10 + wxg, a11 + dx * wxg, a12 + dz * wxg,
+                a20 + wzg, a21 + dx * wzg, a22 + dz * wzg, r0 + fj * w, r1 + fj * wxg, r2_ + fj * wzg,
+                su + w * vx[j], sw + w * vz[j])
+
+    moments_walk = neighbour_walk(moments_visit, False)
 
     @nb.njit(**OPTS)
     def corrected_sums(prm, qx, qz, x, z, kind, vol, field, vx, vz, cell_start, gx0, gz0, inv_cell,
@@ -259,44 +293,10 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         """The sums of ``interpolation`` at the point (qx, qz) [m] for the field f:
         (a00 … a22, Σ VfW, Σ Vf∂ₓW, Σ Vf∂zW, Σ V vx W, Σ V vz W), over the fluid particles
         (and the boundary particles too if ``with_boundary``)."""
-        h = prm.h
-        ix = min(max(int(math.floor((qx - gx0) * inv_cell)), R), ncx - 1 - R)
-        iz = min(max(int(math.floor((qz - gz0) * inv_cell)), R), ncz - 1 - R)
-        a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
-        r0 = r1 = r2 = 0.0
-        su = sw = 0.0
-        for rz in range(-R, R + 1):
-            j0, j1 = row_run(cell_start, ix, iz, ncx, rz)
-            for j in range(j0, j1):
-                if kind[j] != FLUID and not with_boundary:
-                    continue
-                dx = x[j] - qx
-                dz = z[j] - qz
-                rr = dx * dx + dz * dz
-                if rr >= prm.r2max:
-                    continue
-                r = math.sqrt(rr)
-                v = vol[j]
-                w = kw(r, h) * v
-                fw = kf(r, h) * v
-                wxg = -dx * fw  # Vⱼ ∇_g W(x_g − x_j)
-                wzg = -dz * fw
-                a00 += w
-                a01 += dx * w
-                a02 += dz * w
-                a10 += wxg
-                a11 += dx * wxg
-                a12 += dz * wxg
-                a20 += wzg
-                a21 += dx * wzg
-                a22 += dz * wzg
-                fj = field[j]
-                r0 += fj * w
-                r1 += fj * wxg
-                r2 += fj * wzg
-                su += w * vx[j]
-                sw += w * vz[j]
-        return a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2, su, sw
+        ix, iz = point_cell(qx, qz, gx0, gz0, inv_cell, ncx, ncz)
+        z14 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        return moments_walk(qx, qz, ix, iz, -1, prm.r2max, x, z, kind, cell_start, ncx, z14,
+                            (prm, kind, vol, field, vx, vz, with_boundary))
 
     @nb.njit(parallel=True, **OPTS)
     def mdbc_pass(prm, x, z, vx, vz, gox, goz, rho, kind, body, theta, pr2, cs, vol, cell_start,
