@@ -20,7 +20,7 @@ a = ap.parse_args()
 case = sphflume.load_case(a.case, {"resolution.dx": a.dp})
 sim = sphflume.Simulation(case, out_dir="/tmp/prof", threads=a.threads, write_vtk=False, progress=False)
 for _ in range(20):  # compile, and let the column start moving
-    sim.model.integrator.step(sim)
+    sim.model.advance(0.0)
 p, c, prm, r = sim.particles, sim.model.cells, sim.params, sim.model.rates
 keys = sim.model.keys_sorted
 T = {k: [] for k in ("sort", "reorder", "keys", "state", "interact", "update", "watch", "step")}
@@ -32,7 +32,7 @@ for _ in range(a.repeats):
     sim.model.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, sim.model.pr2, sim.model.cs, sim.model.vol, *sim.model.tau,
                        c.cell_start, keys, c.grid.ncx, r.ax, r.az, r.drho); t5 = time.perf_counter()
     sim.model.watch.check(p, 0.0, 0, 1.0); t6 = time.perf_counter()
-    sim.model.integrator.step(sim); t7 = time.perf_counter()
+    sim.model.advance(0.0); t7 = time.perf_counter()
     for k, v in zip(T, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, 0.0, t6 - t5, t7 - t6)):
         T[k].append(v)
 print(f"{p.n} particles, {a.threads} threads; median ms:")

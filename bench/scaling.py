@@ -19,10 +19,10 @@ rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 case = sphflume.load_case("dambreak_val2d", {"resolution.dx": dp})
 sim = sphflume.Simulation(case, out_dir="/tmp/sphflume_scaling", threads=threads, write_vtk=False, progress=False)
 for _ in range(3):  # compile and warm up
-    sim.model.integrator.step(sim)
+    sim.model.advance(0.0)
 ts = []
 for _ in range(steps):
-    t0 = time.perf_counter(); sim.model.integrator.step(sim); ts.append(time.perf_counter() - t0)
+    t0 = time.perf_counter(); sim.model.advance(0.0); ts.append(time.perf_counter() - t0)
 rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 print(json.dumps(dict(dp=dp, particles=sim.particles.n, ms_per_step=1e3 * float(np.median(ts)),
                       peak_rss_mb=rss / 1024, rss_after_import_mb=rss0 / 1024)))
