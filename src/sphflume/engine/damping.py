@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numba as nb
 import numpy as np
-from sphflume.engine.particles import FLUID
+from sphflume.engine.particles import FLUID, X
 
 OPTS = dict(error_model="numpy", nogil=True, cache=True)
 
@@ -35,14 +35,14 @@ _factor = nb.njit(**OPTS)(factor)
 
 @nb.njit(parallel=True, **OPTS)
 def apply(f, rows, kind, x_start, x_end, beta, dt):
-    """Damp the velocity rows ``rows`` [m/s] of the state f (row 0: x [m]) of the fluid particles
-    (kind 0) in every zone k (x_start[k] → x_end[k] [m], rate beta[k] [1/s]) over one step dt [s]."""
+    """Damp the velocity rows ``rows`` [m/s] of the state f (row X: x [m]) of the fluid particles
+    in every zone k (x_start[k] → x_end[k] [m], rate beta[k] [1/s]) over one step dt [s]."""
     for i in nb.prange(kind.size):
         if kind[i] != FLUID:
             continue
         c = 1.0
         for k in range(x_start.size):
-            c *= _factor(f[0, i], x_start[k], x_end[k], beta[k], dt)
+            c *= _factor(f[X, i], x_start[k], x_end[k], beta[k], dt)
         if c != 1.0:
             for r in rows:
                 f[r, i] *= c

@@ -15,14 +15,16 @@ from __future__ import annotations
 import math
 
 import numba as nb
-from sphflume.engine.particles import FLUID, MOVING
+from sphflume.engine.particles import EXTRA0, FLUID, MOVING, RHO, VX, VZ, X, XREF, Z, ZREF
 
 OPTS = dict(error_model="numpy", nogil=True, cache=True)
 
 
-# Row numbers in ParticleSet.f. The loops index f[row, i] directly: unpacking row views of
-# f inside a parallel loop (x, vx = f[0], f[2]) gave wrong results under Numba 0.68's parfors.
-X, Z, VX, VZ, RHO, XREF, ZREF, E0, E1, E2, E3, E4 = range(12)
+# Rows of ParticleSet.f (``particles``): the loops index f[row, i] directly (unpacking row views
+# of f inside a parallel loop, x, vx = f[0], f[2], gave wrong results under Numba 0.68's
+# parfors). E0… are the integrator's own extra fields, which the particle set puts first after
+# the base fields; ``init_state`` checks that the set it is given has them there.
+E0, E1, E2, E3, E4 = (EXTRA0 + k for k in range(5))
 
 
 @nb.njit(parallel=True, **OPTS)
@@ -114,13 +116,14 @@ class Verlet:
     an Euler step every ``euler_every`` steps to keep the two leapfrog chains together."""
     extra_fields = ("vx_prev", "vz_prev", "rho_prev")
     evaluations_per_step = 1
-    velocity_rows = (VX, VZ, E0, E1)  # the leapfrog carries the previous velocity too
+    velocity_fields = ("vx", "vz", "vx_prev", "vz_prev")  # the leapfrog carries the previous velocity too
 
     def __init__(self, euler_every: int = 40):
         self.euler_every = euler_every
         self.count = 0
 
     def init_state(self, p):
+        _check_layout(self, p)
         p.row("vx_prev")[:] = p.vx
         p.row("vz_prev")[:] = p.vz
         p.row("rho_prev")[:] = p.rho
@@ -146,10 +149,10 @@ class Symplectic:
     evaluations per step: half-step predictor, full-step corrector."""
     extra_fields = ("x0", "z0", "vx0", "vz0", "rho0")
     evaluations_per_step = 2
-    velocity_rows = (VX, VZ)
+    velocity_fields = ("vx", "vz")
 
     def init_state(self, p):
-        pass
+        _check_layout(self, p)
 
     def step(self, model, t: float, clip=None) -> tuple[float, float]:
         """Advance from t [s]; returns (the step taken, the CFL step) [s]."""
@@ -168,6 +171,15 @@ class Symplectic:
 
     def state(self) -> dict:
         return {}
+
+
+def _check_layout(integrator, p) -> None:
+    """The compiled updates address the integrator's fields as rows E0, E1, …: the particle set
+    must hold them there (it does when they are its first extra fields)."""
+    rows = [p.index(name) for name in integrator.extra_fields]
+    if rows != list(range(EXTRA0, EXTRA0 + len(rows))):
+        raise ValueError(f"{type(integrator).__name__} needs its fields {integrator.extra_fields} at rows "
+                         f"{EXTRA0}…, the particle set has them at {rows}")
 
 
 def get(scheme) -> Verlet | Symplectic:

@@ -83,7 +83,8 @@ class Model:
         # rows: disp_x, disp_z, vel_x, vel_z, theta, omega, hinge_x, hinge_z (rigid motions)
         self.board_motion = np.zeros((8, max(1, len(self.boards))))
         self.integrator.init_state(self.particles)
-        self.damping = DampingZones(case.damping, self.integrator.velocity_rows) if case.damping else None
+        velocity_rows = tuple(self.particles.index(n) for n in self.integrator.velocity_fields)
+        self.damping = DampingZones(case.damping, velocity_rows) if case.damping else None
         h = res.h
         self.params = loops.Params(
             h=h, mass=fl.rho0 * res.dx * res.spacing_z, rho0=fl.rho0, b=b, gamma=fl.gamma,

@@ -26,6 +26,11 @@ class Kind(IntEnum):
 FLUID, FIXED, MOVING = int(Kind.FLUID), int(Kind.FIXED), int(Kind.MOVING)
 
 BASE_FIELDS = ("x", "z", "vx", "vz", "rho", "x_ref", "z_ref")
+#: Rows of the base fields in ``ParticleSet.f``, and the first row of the extra fields (the
+#: integrator's first, then the boundary treatment's): compile-time constants for the loops
+#: that index f[row, i], derived from the layout, never written as numbers.
+X, Z, VX, VZ, RHO, XREF, ZREF = (BASE_FIELDS.index(n) for n in ("x", "z", "vx", "vz", "rho", "x_ref", "z_ref"))
+EXTRA0 = len(BASE_FIELDS)
 
 
 class ParticleSet:
@@ -67,11 +72,11 @@ class ParticleSet:
         """Mask of the fluid particles (in the current order)."""
         return self.kind == FLUID
 
-    x = property(lambda s: s.f[0])
-    z = property(lambda s: s.f[1])
-    vx = property(lambda s: s.f[2])
-    vz = property(lambda s: s.f[3])
-    rho = property(lambda s: s.f[4])
+    x = property(lambda s: s.f[X])
+    z = property(lambda s: s.f[Z])
+    vx = property(lambda s: s.f[VX])
+    vz = property(lambda s: s.f[VZ])
+    rho = property(lambda s: s.f[RHO])
 
     def reorder(self, perm: np.ndarray) -> None:
         """Apply the permutation (new k ← old perm[k]) to every field."""

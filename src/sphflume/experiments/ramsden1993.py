@@ -16,7 +16,6 @@ from sphflume.engine.particles import FLUID
 
 CASE = "ramsden1993"
 TITLE = "Ramsden (1993) — solitary wave, breaking, bore impact on a wall"
-B_SECTION = 0.0495  # instrumented width [m]
 TABLE_4_1 = {"H0/h0": 0.288, "H_b": 0.203, "H_b/h_b": 1.21, "x_b": 15.6, "H": 0.049, "c_w": 1.26}
 THESIS = {"H0/h0": 0.290, "x_b": 15.0, "H_b/h_b": 1.2, "F": 4.6}  # §6.1.1, high resolution
 F_MEASURED = 4.5  # N on the instrumented section
@@ -79,7 +78,9 @@ def compare(run: Run, figdir: Path):
     f = run.series("forces")
     _, F = peak(f.t, f["section_Fx"])
     _, Fs = peak(f.t, f["section_sampling_Fx"])
-    F22 = 0.5 * 9810 * B_SECTION * (2 * TABLE_4_1["H"] + 0.005) ** 2
+    B_SECTION = next(p.width for p in case.forces if p.name == "section")  # the instrumented width [m]
+    h_w = h0 - float(bed(WALL - 1e-6))  # still water at the wall's foot (5 mm in the case file)
+    F22 = 0.5 * 9810 * B_SECTION * (2 * TABLE_4_1["H"] + h_w) ** 2
     rows += [Row("peak force on the 4.95 cm section (boundary particles)", "N", F_MEASURED, THESIS["F"], F, "±15 %",
                  reference=F_MEASURED, tolerance=0.15),
              Row("peak force on the section (sampling volumes)", "N", F_MEASURED, THESIS["F"], Fs, "±15 %",

@@ -388,15 +388,10 @@ class SolidPolygon(_PolygonSolid):
         return {f"edge{k + 1}": edge_face(poly, k, (k + 1) % len(poly)) for k in range(len(poly))}
 
 
-class Wall(_PolygonSolid):
-    """A vertical wall: faces at x[0] and x[1], from z[0] up to its crest z[1]."""
+class Wall(SolidBox):
+    """A vertical wall: faces at x[0] and x[1], from z[0] up to its crest z[1] (a box whose
+    faces are named for the flume)."""
     type: Literal["wall"]
-    x: Pair
-    z: Pair
-    _check = field_validator("x", "z")(lambda v: _ordered(v))
-
-    def polygons(self):
-        return [box(self.x[0], self.x[1], self.z[0], self.z[1])]
 
     def faces(self):
         out = _box_faces(self.x, self.z)
