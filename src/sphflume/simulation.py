@@ -35,14 +35,16 @@ SAME_INSTANT = 1e-9
 
 @dataclass
 class Callback:
-    """``fn(sim)`` called at t = 0 and every ``interval`` seconds of physical time."""
+    """``fn(sim)`` called at t = 0 and every ``interval`` seconds of physical time: scheduled
+    like a measurement, but handed the driver (its ``t``, ``particles``, ``model``)."""
     fn: Callable
     interval: float
+    sim: "Simulation"
     name: str = "callback"
     needs_refresh: bool = False
 
-    def sample(self, sim, t):
-        self.fn(sim)
+    def sample(self, model, t):
+        self.fn(self.sim)
 
 
 @dataclass
@@ -123,7 +125,7 @@ class Simulation:
         (landed on exactly)."""
         if not interval > 0:
             raise ValueError(f"callback interval must be > 0 s, got {interval}")
-        self.callbacks.append(Callback(fn, interval))
+        self.callbacks.append(Callback(fn, interval, self))
 
     # ------------------------------------------------------------------ schedule
 
@@ -142,7 +144,7 @@ class Simulation:
             self.model.refresh()  # one sort and state pass for all that sample now
         for it in items:
             w0 = time.perf_counter()
-            it.sample(self if isinstance(it, Callback) else self.model, self.t)
+            it.sample(self.model, self.t)
             self.sample_s[it.name] = self.sample_s.get(it.name, 0.0) + time.perf_counter() - w0
         for s in due:
             s.passed(self.t)
