@@ -20,33 +20,11 @@ import statistics
 import time
 
 import numba as nb
-import numpy as np
 
 import sphflume
 from sphflume.cli import parse_overrides
 from sphflume.engine import loops
-from sphflume.engine.neighbours import REACH as R
-
-_row_run = loops.row_run
-
-
-@nb.njit(parallel=True, cache=True)
-def _neighbour_counts(x, z, kind, cell_start, keys, ncx, r2max, out):
-    # the interactions the pair loop computes: a fluid particle with every neighbour, a
-    # boundary particle with its fluid neighbours only (DBC and mDBC alike)
-    for i in nb.prange(x.size):
-        key = np.int64(keys[i])
-        cz = key // ncx
-        cx = key - cz * ncx
-        c = 0
-        for rz in range(-R, R + 1):
-            j0, j1 = _row_run(cell_start, cx, cz, ncx, rz)
-            for j in range(j0, j1):
-                dx = x[i] - x[j]
-                dz = z[i] - z[j]
-                if j != i and dx * dx + dz * dz < r2max and (kind[i] == 0 or kind[j] == 0):
-                    c += 1
-        out[i] = c
+from neighbour_stats import counts  # bench/: the pair loop's interactions, counted once
 
 
 def mean_neighbours(model) -> float:
@@ -55,9 +33,8 @@ def mean_neighbours(model) -> float:
     model.moved()
     model.refresh()
     p, c = model.particles, model.cells
-    out = np.zeros(p.n, np.int64)
-    _neighbour_counts(p.x, p.z, p.kind, c.cell_start, model.keys_sorted, c.grid.ncx, model.params.r2max, out)
-    return float(out.mean())
+    _, interactions = counts(p.x, p.z, p.kind, c.cell_start, model.keys_sorted, c.grid.ncx, model.params.r2max)
+    return float(interactions.mean())
 
 
 def one_run(case, end_time, threads, measurements, out):

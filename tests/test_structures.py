@@ -59,7 +59,7 @@ def test_still_water_over_beach_and_seawall_builds():
     fl = built["kind"] == 0
     x, z = built["x"], built["z"]
     for s in case.solids:
-        assert not geometry.inside_solid(s, x[fl], z[fl]).any()
+        assert not s.inside(x[fl], z[fl]).any()
     near_wall = (~fl) & (x > 13.6) & (x < 14.05) & (z > 0.18)
     assert near_wall.sum() > 10
     wet_area = 10.0 * 0.2 + 0.5 * 4.0 * 0.2  # flat part + the wedge over the beach up to x = 14

@@ -22,7 +22,7 @@ import numpy as np
 from sphflume.engine import boundaries, integrators, loops
 from sphflume.engine.damping import DampingZones
 from sphflume.engine.neighbours import CellList, Grid, gather
-from sphflume.engine.particles import FLUID, ParticleSet
+from sphflume.engine.particles import ParticleSet
 from sphflume.engine.watch import Watch
 from sphflume.physics import eos, timestep
 from sphflume.physics.mdbc import WET_MIN
@@ -175,10 +175,6 @@ class Model:
         self._fresh = False
         self._p_fresh = False
 
-    def volumes(self) -> np.ndarray:
-        """Particle volumes m/ρ [m² per m width] as of the last refresh."""
-        return self.vol
-
     def pressure(self) -> np.ndarray:
         """Every particle's pressure [Pa] (eq 3-31) in the current order, computed once per state."""
         if not self._p_fresh:
@@ -268,4 +264,4 @@ class Model:
                 "threads": numba.get_num_threads()}
 
 
-__all__ = ["Model", "Rates", "speed_of_sound", "FLUID"]
+__all__ = ["Model", "Rates", "speed_of_sound", "INTERPOLATED"]

@@ -24,7 +24,6 @@ from sphflume.io.output import CsvLog, read_series
 from sphflume.measure.base import Measurement
 from sphflume.measure.sampling import bin_means
 from sphflume.setup.faces import face_of
-from sphflume.engine.particles import FLUID
 
 
 def column_means(q, s, p, offset, dq, edges):

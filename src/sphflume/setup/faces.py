@@ -11,8 +11,6 @@ the water) and the unit tangent t = (b − a)/|b − a|. Names per shape:
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from sphflume.setup.case import CaseError

@@ -25,13 +25,6 @@ def boundary_layers(case: Case, support: float) -> int:
     return max(1, math.ceil(support * h / dp - 1e-9))
 
 
-# ---------------------------------------------------------------------------- point predicates
-
-def inside_solid(solid, x, z, tol=1e-9) -> np.ndarray:
-    """Whether points lie in the solid body (a tank: beyond one of its walls)."""
-    return solid.inside(x, z, tol)
-
-
 # ---------------------------------------------------------------------------- lattice
 
 class Lattice:
@@ -86,7 +79,7 @@ def build_particles(case: Case, support: float, b: float):
             raise CaseError(file, key, f"fluid lies outside the domain x={list(case.domain.x)}, z={list(case.domain.z)}")
         if not region.fills_around_solids:
             for s_i, s in enumerate(case.solids):
-                hit = inside_solid(s, X, Z)
+                hit = s.inside(X, Z)
                 if hit.any():
                     raise CaseError(file, key, f"fluid overlaps solids[{s_i}] ({s.type}) at "
                                     f"x={X[hit][0]:.4g}, z={Z[hit][0]:.4g}")
@@ -184,7 +177,7 @@ def build_particles(case: Case, support: float, b: float):
     kind = np.concatenate([np.full(n_f, FLUID, np.int8), np.where(bodies >= 0, MOVING, FIXED).astype(np.int8)])
     body = np.concatenate([np.full(n_f, -1, np.int16), bodies])
     x_all, z_all = np.concatenate([fx, bx]), np.concatenate([fz, bz])
-    gox, goz, surface_of = walls.ghost_offsets(case, x_all, z_all, kind, body, inside_solid,
+    gox, goz, surface_of = walls.ghost_offsets(case, x_all, z_all, kind, body,
                                                reach=support * case.resolution.h)
     # a fixed particle belongs to the solid whose exposed surface it lies behind (where
     # solids overlap, e.g. a seawall on a beach, the lattice point is shared)

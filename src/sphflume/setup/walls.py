@@ -58,13 +58,13 @@ def _nearest_exposed(x, z, pieces):
     return wx, wz, own
 
 
-def ghost_offsets(case, x, z, kind, body, inside_solid, reach=np.inf):
+def ghost_offsets(case, x, z, kind, body, reach=np.inf):
     """Offsets xg − xb, zg − zb [m] of every particle's ghost node (0 for fluid particles and
     for a boundary particle that has no exposed surface near it), and for fixed particles the
     solid whose exposed surface is nearest (−1 for the rest): the structure a particle stands
     for, whose force it carries, where solids meet or overlap.
 
-    ``inside_solid(solid, x, z)`` is the geometry's point predicate; ``body`` numbers the
+    ``body`` numbers the
     wavemakers first, then the gates. A particle farther than ``reach`` [m] (the kernel's
     support) from every exposed surface never meets the fluid and gets no ghost: it would
     otherwise extrapolate the water's pressure over that whole distance.
@@ -78,7 +78,7 @@ def ghost_offsets(case, x, z, kind, body, inside_solid, reach=np.inf):
     def buried(px, pz):
         out = np.zeros(px.shape, bool)
         for s in fixed:
-            out |= inside_solid(s, px, pz)
+            out |= s.inside(px, pz)
         return out
 
     def never(px, pz):

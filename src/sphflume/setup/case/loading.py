@@ -10,7 +10,7 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from sphflume.setup.case.schema import Case, CaseError
-from sphflume.setup.case.variants import VARIANT_GROUPS, _apply_overrides, _apply_variants  # noqa: F401
+from sphflume.setup.case.variants import _apply_overrides, _apply_variants
 
 
 def builtin_cases() -> dict[str, str]:
