@@ -10,9 +10,9 @@ The API is small: load a case, make a simulation, run it, read what it wrote::
 __version__ = "0.1.0"
 
 from sphflume.setup.case import Case, CaseError, builtin_cases, load_case  # noqa: E402
-from sphflume.simulation import RunResult, Simulation, read_results  # noqa: E402
+from sphflume.simulation import RunResult, Simulation, check, read_results  # noqa: E402
 from sphflume.engine.watch import Unstable  # noqa: E402
 from sphflume.engine.model import Model  # noqa: E402
 
 __all__ = ["Case", "CaseError", "builtin_cases", "load_case", "Simulation", "RunResult",
-           "read_results", "Unstable", "Model", "__version__"]
+           "read_results", "check", "Unstable", "Model", "__version__"]

@@ -3,7 +3,8 @@
     sphflume cases                       list the built-in cases
     sphflume check FILE                  validate a case file, run nothing
     sphflume run CASE_OR_FILE [--out DIR] [--end-time T] [--threads N] [--set KEY=VALUE ...]
-                 [--resolution NAME] [--scheme NAME] [--domain NAME]
+                 [--resolution NAME] [--scheme NAME] [--domain NAME] [--overwrite] [--force]
+    sphflume resume RUN_DIR [--end-time T] [--threads N]     continue a stopped run from its checkpoint
     sphflume validate CASE [--resolution preview|thesis|fine] [...]   run, then write the report
     sphflume report CASE RUN_DIR                                      rebuild a report from a run
     sphflume compare RUN_DIR RUN_DIR ... [--out DIR]                  runs of one lab case side by side
@@ -12,9 +13,15 @@ from __future__ import annotations
 
 import argparse
 import ast
+import math
+import signal
 import sys
 
 from sphflume.setup.case import CaseError, builtin_cases, load_case
+
+#: Exit codes: 0 completed, 1 stopped early (unstable is 3), 2 refused input, 128 + signal
+#: number when stopped by a signal (130 SIGINT, 143 SIGTERM), as a shell reports it.
+EXIT_UNSTABLE = 3
 
 
 def _value(text: str):
@@ -50,13 +57,21 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a case key, e.g. --set resolution.dx=0.01 (repeatable)")
     r.add_argument("--no-vtk", action="store_true", help="do not write particle files")
+    rs = sub.add_parser("resume", help="continue a stopped run from its checkpoint (or extend a finished one)")
+    rs.add_argument("run_dir", help="the run's output folder")
+    rs.add_argument("--end-time", type=float, help="physical end time [s] (default: the run's)")
+    rs.add_argument("--threads", type=int, help="CPU threads (default: the run's, for a bit-identical result)")
     v = sub.add_parser("validate", help="run a laboratory case and write its validation report")
     v.add_argument("case", help="hsiao_lin2010, ramsden1993 or esteban2008")
     v.add_argument("--out", help="output folder (default: the case's output.folder + the variants)")
     v.add_argument("--end-time", type=float, help="physical end time [s] (default: the case's)")
     v.add_argument("--threads", type=int, help="CPU threads (default: all cores)")
     v.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a case key")
+    for q in (r, v):
+        q.add_argument("--overwrite", action="store_true", help="clear the output folder if it holds another run")
     for q in (r, v, c):
+        q.add_argument("--force", action="store_true",
+                       help="run even if the particles are estimated not to fit in this machine's memory")
         q.add_argument("--resolution", help="the case's resolution variant (default: its first, preview)")
         q.add_argument("--scheme", help="the case's scheme variant: modern (default) or thesis")
         q.add_argument("--domain", help="the case's domain variant (hsiao_lin2010: full or short)")
@@ -79,84 +94,133 @@ def _variants(args) -> dict:
     return out
 
 
+def _terminate(signum, frame):
+    from sphflume.simulation import Interrupted
+    raise Interrupted(signum)
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    from sphflume.io.checkpoint import CheckpointError
+    from sphflume.io.folder import RunFolderError
+    from sphflume.io.results import RunFileError
+    from sphflume.simulation import Interrupted
+    # SIGTERM stops the program as Ctrl-C does (a run installs its own handlers while it runs)
+    old = signal.signal(signal.SIGTERM, _terminate)
     try:
-        if args.command == "cases":
-            from rich.console import Console
-            from rich.table import Table
-            t = Table(title="built-in cases")
-            t.add_column("name", style="bold")
-            t.add_column("description")
-            for name, desc in builtin_cases().items():
-                t.add_row(name, desc)
-            Console().print(t)
-            return 0
-        if args.command == "report":
-            return _report(args.case, args.run_dir)
-        if args.command == "compare":
-            return _compare(args.runs, args.out)
-        case = load_case(args.case, parse_overrides(args.set), _variants(args))
-        if args.command == "validate":
-            from sphflume import experiments
-            if experiments.get(case.name) is None:
-                print(f"error: {args.case}: not a laboratory case (validate: {', '.join(experiments.EXPERIMENTS)})",
-                      file=sys.stderr)
-                return 2
-            if args.out is None:
-                tag = "_".join(case.variants.values())
-                args.out = f"{case.output.folder}_{tag}" if tag else case.output.folder
-            args.no_vtk = False
-            rc = _run(case, args)
-            if rc not in (0, 1):
-                return rc
-            return _report(case.name, args.out)
-        if args.command == "check":
-            from sphflume.physics import eos, kernels
-            from sphflume.setup.faces import check_faces
-            from sphflume.setup.geometry import build_particles
-            check_faces(case)
-            from sphflume.engine.model import speed_of_sound
-            c0 = speed_of_sound(case)
-            built = build_particles(case, kernels.get(case.scheme.kernel).SUPPORT,
-                                    eos.tait_b(case.fluid.rho0, c0, case.fluid.gamma))
-            nf = int((built["kind"] == 0).sum())
-            print(f"{case.source}: ok — {nf} fluid and {built['kind'].size - nf} boundary particles "
-                  f"({built['layers']} layers), h = {case.resolution.h:.4g} m, c0 = {c0:.4g} m/s")
-            return 0
-        return _run(case, args)
+        return _main(args)
     except CaseError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except (RunFolderError, CheckpointError, RunFileError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    except (Interrupted, KeyboardInterrupt) as err:
+        signum = err.signum if isinstance(err, Interrupted) else signal.SIGINT
+        what = " before the run started: nothing was written" if args.command in ("run", "validate", "resume") else ""
+        print(f"stopped by {signal.Signals(signum).name}{what}", file=sys.stderr)
+        return 128 + signum
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+def _main(args) -> int:
+    if args.command == "cases":
+        from rich.console import Console
+        from rich.table import Table
+        t = Table(title="built-in cases")
+        t.add_column("name", style="bold")
+        t.add_column("description")
+        for name, desc in builtin_cases().items():
+            t.add_row(name, desc)
+        Console().print(t)
+        return 0
+    if args.command == "report":
+        return _report(args.case, args.run_dir)
+    if args.command == "compare":
+        return _compare(args.runs, args.out)
+    if args.command == "resume":
+        return _resume(args)
+    case = load_case(args.case, parse_overrides(args.set), _variants(args))
+    if args.command == "validate":
+        from sphflume import experiments
+        if experiments.get(case.name) is None:
+            print(f"error: {args.case}: not a laboratory case (validate: {', '.join(experiments.EXPERIMENTS)})",
+                  file=sys.stderr)
+            return 2
+        if args.out is None:
+            tag = "_".join(case.variants.values())
+            args.out = f"{case.output.folder}_{tag}" if tag else case.output.folder
+        args.no_vtk = False
+        rc = _run(case, args)
+        if rc not in (0, 1):
+            return rc
+        return _report(case.name, args.out)
+    if args.command == "check":
+        from sphflume.simulation import check
+        c = check(case, force=args.force)
+        print(f"{case.source}: ok — {c['fluid']} fluid and {c['boundary']} boundary particles "
+              f"({c['layers']} layers), h = {c['h']:.4g} m, c0 = {c['c0']:.4g} m/s")
+        return 0
+    return _run(case, args)
 
 
 def _run(case, args) -> int:
     from sphflume.simulation import Simulation
-    from sphflume.engine.watch import Unstable
     if args.threads is not None and args.threads < 1:
         print(f"error: --threads: must be ≥ 1, got {args.threads}", file=sys.stderr)
         return 2
-    if args.end_time is not None and not args.end_time > 0:
-        print(f"error: --end-time: must be > 0 s, got {args.end_time}", file=sys.stderr)
+    if args.end_time is not None and not (math.isfinite(args.end_time) and args.end_time > 0):
+        print(f"error: --end-time: must be a finite number of seconds > 0, got {args.end_time}", file=sys.stderr)
+        return 2
+    if args.out is not None and args.out.strip() == "":
+        print("error: --out: an empty path is not a folder", file=sys.stderr)
         return 2
     try:
         sim = Simulation(case, out_dir=args.out, end_time=args.end_time, threads=args.threads,
-                         write_vtk=False if args.no_vtk else None)
+                         write_vtk=False if args.no_vtk else None, overwrite=args.overwrite, force=args.force)
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    p = sim.particles
-    print(f"{case.name}: {p.n_fluid} fluid + {p.n_boundary} boundary particles, h = {sim.params.h:.4g} m, "
+    return _go(sim)
+
+
+def _resume(args) -> int:
+    from sphflume.simulation import Simulation
+    if args.end_time is not None and not (math.isfinite(args.end_time) and args.end_time > 0):
+        print(f"error: --end-time: must be a finite number of seconds > 0, got {args.end_time}", file=sys.stderr)
+        return 2
+    try:
+        sim = Simulation.resume(args.run_dir, end_time=args.end_time, threads=args.threads)
+    except ValueError as err:
+        print(f"error: {args.run_dir}: {err}", file=sys.stderr)
+        return 2
+    return _go(sim)
+
+
+def _go(sim) -> int:
+    """Run a prepared simulation and say how it ended (the exit code says it to a script)."""
+    from sphflume.engine.watch import Unstable
+    case, p = sim.case, sim.particles
+    again = f"resumed at t = {sim._resume[1]['driver']['t']:.6g} s, " if sim._resume else ""
+    print(f"{case.name}: {again}{p.n_fluid} fluid + {p.n_boundary} boundary particles, h = {sim.params.h:.4g} m, "
           f"c0 = {sim.model.c0:.4g} m/s, {case.scheme.integrator}, {sim.threads} thread(s), to t = {sim.end_time} s")
     try:
         res = sim.run()
     except Unstable as err:
         print(f"error: {err.diagnosis}\nwhat was written so far is in {sim.out_dir}", file=sys.stderr)
-        return 3
+        return EXIT_UNSTABLE
     i = res.info
+    if i["status"] == "interrupted":
+        sig = i["details"].get("signal", "SIGINT")
+        where = f"; `sphflume resume {res.out_dir}` continues it" if (res.out_dir / "checkpoint.npz").is_file() else ""
+        print(f"interrupted: {i['diagnosis']}; run.json and every file written so far are in {res.out_dir}{where}",
+              file=sys.stderr)
+        return 128 + int(getattr(signal, sig))
+    rate = i["particle_steps_per_s"]
     print(f"{i['status']}: {i['steps']} steps to t = {i['t_end']:.4g} s in {i['wall_s']:.1f} s "
-          f"({i['particle_steps_per_s']:.3g} particle-steps/s); results in {res.out_dir} "
-          f"(particles.pvd for ParaView, run.json)")
+          f"({rate:.3g} particle-steps/s); results in {res.out_dir} "
+          f"(particles.pvd for ParaView, run.json)" if rate else f"{i['status']}: no step taken")
     return 0 if i["status"] == "completed" else 1
 
 
@@ -172,12 +236,22 @@ def _report(case_name: str, run_dir) -> int:
               file=sys.stderr)
         return 2
     run_dir = Path(run_dir)
-    if not (run_dir / "run.json").is_file():
-        print(f"error: {run_dir}: no run.json (not a finished run's folder)", file=sys.stderr)
+    run = Run(run_dir)  # RunFileError (one line) for a missing or damaged run.json
+    ran = run.info["case"].get("name")
+    if ran != exp.CASE:
+        print(f"error: {run_dir / 'run.json'}: a run of case '{ran}', not of {case_name}", file=sys.stderr)
         return 2
+    run.require(exp.NEEDS)
     folder = run_dir / "report"
     folder.mkdir(exist_ok=True)
-    intro, rows, figs, notes = exp.compare(Run(run_dir), folder)
+    intro, rows, figs, notes = exp.compare(run, folder)
+    status = run.info["status"]
+    if status != "completed":
+        why = run.info.get("diagnosis") or status
+        intro = (f"**This run did not complete: {status} ({why}), at t = {run.info.get('t_end', 0):.4g} s of "
+                 f"{run.info.get('end_time', run.info['case']['time']['end']):.4g} s. Quantities after that "
+                 "time are missing or wrong.**\n\n" + intro)
+        print(f"warning: {run_dir}: the run is {status} ({why})", file=sys.stderr)
     md, page = report.write(folder, exp.TITLE, intro, rows, figs, notes)
     from rich.console import Console
     from rich.table import Table

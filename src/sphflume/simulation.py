@@ -12,7 +12,9 @@ from __future__ import annotations
 import math
 import os
 import platform
+import signal
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,10 +26,12 @@ import numpy as np
 from sphflume import __version__, measure
 from sphflume.engine.model import Model
 from sphflume.engine.watch import Unstable
+from sphflume.io.checkpoint import CheckpointError, read_checkpoint, write_checkpoint
+from sphflume.io.folder import RunFolder
 from sphflume.io.output import write_json
 from sphflume.io.results import Run
 from sphflume.setup.case import Case
-from sphflume.setup.faces import check_faces
+from sphflume.setup.preflight import preflight
 
 #: Two instants closer than this [s] are one instant (k·0.01 and j·0.025 differ in the last bit).
 SAME_INSTANT = 1e-9
@@ -76,18 +80,78 @@ def landing_rule(gap: float) -> Callable[[float], float]:
     return clip
 
 
+def check(case: Case, end_time: float | None = None, force: bool = False) -> dict:
+    """Everything ``sphflume check`` does: the preflight checks (faces, motion files, board
+    travel, memory) and the particles built, without running. Raises only ``CaseError``;
+    returns {fluid, boundary, layers, h [m], c0 [m/s]}."""
+    from sphflume.engine.model import speed_of_sound
+    from sphflume.physics import eos, kernels
+    from sphflume.setup.geometry import build_particles
+    preflight(case, end_time, force)
+    c0 = speed_of_sound(case)
+    built = build_particles(case, kernels.get(case.scheme.kernel).SUPPORT, eos.tait_b(case.fluid.rho0, c0, case.fluid.gamma))
+    nf = int((built["kind"] == 0).sum())
+    return {"fluid": nf, "boundary": int(built["kind"].size - nf), "layers": built["layers"],
+            "h": case.resolution.h, "c0": c0}
+
+
+class Interrupted(BaseException):
+    """SIGINT or SIGTERM, raised where the run cannot stop cleanly at once (setting up,
+    compiling). A BaseException, as KeyboardInterrupt is, so that no ``except Exception`` on the
+    way (Numba's compiler has some) turns it into another error."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+class _StopRequests:
+    """SIGINT and SIGTERM while a run is on: raised at once (``Interrupted``) until ``defer``
+    is set; then, during stepping, only noted in ``signum`` and honoured between steps, where the
+    state is whole and can be checkpointed. A second signal while one waits raises at once."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self):
+        self.defer = False
+        self.signum: int | None = None
+        self._old = {}
+
+    def _handler(self, signum, frame):
+        if self.defer and self.signum is None:
+            self.signum = signum
+            return
+        raise Interrupted(signum)
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():  # handlers live in the main thread
+            for sig in self.SIGNALS:
+                self._old[sig] = signal.signal(sig, self._handler)
+        return self
+
+    def __exit__(self, *exc):
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+        return False
+
+
 class Simulation:
     """A run of one case.
 
     Parameters: ``case`` (validated), ``out_dir`` (default: the case's output folder),
     ``end_time`` [s] (default: the case's), ``threads`` (default: all cores),
     ``write_vtk`` (default: the case's ``output.vtk``), ``progress`` (None: when on a terminal),
-    ``measurements`` (False: none of the case's measurements, for timing the bare model).
+    ``measurements`` (False: none of the case's measurements, for timing the bare model),
+    ``overwrite`` (clear a folder that holds another run; otherwise such a folder is refused),
+    ``force`` (run even where the particles are estimated not to fit in memory).
+
+    A run checkpoints its whole state every ``output.checkpoint_interval`` seconds of wall time
+    and whenever it stops on a signal; ``Simulation.resume(folder)`` continues it.
     """
 
     def __init__(self, case: Case, out_dir: str | Path | None = None, end_time: float | None = None,
                  threads: int | None = None, write_vtk: bool | None = None, progress: bool | None = None,
-                 measurements: bool = True):
+                 measurements: bool = True, overwrite: bool = False, force: bool = False):
         self.case = case
         if threads is not None:
             if not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
@@ -95,13 +159,16 @@ class Simulation:
             numba.set_num_threads(threads)
         self.threads = numba.get_num_threads()
         self.end_time = float(end_time if end_time is not None else case.time.end)
-        if not self.end_time > 0:
-            raise ValueError(f"end time must be > 0 s, got {self.end_time}")
+        if not (math.isfinite(self.end_time) and self.end_time > 0):
+            raise ValueError(f"end time must be a finite number of seconds > 0, got {self.end_time}")
         self.out_dir = Path(out_dir if out_dir is not None else case.output.folder)
+        self.folder = RunFolder(self.out_dir)  # checks the path is not empty
         self.write_vtk = case.output.vtk if write_vtk is None else write_vtk
         self.with_measurements = measurements
         self.progress = progress
-        check_faces(case)  # a probe on a face that does not exist fails here, before any work
+        self.overwrite = overwrite
+        # faces, motion files, board travel, memory: refused here, before any particle is made
+        self.estimate = preflight(case, self.end_time, force)
         self.model = Model(case)
         self.t = 0.0
         self.steps = 0
@@ -111,6 +178,34 @@ class Simulation:
         self.dt_min_seen, self.dt_max_seen = math.inf, 0.0
         self.dt_cfl_min = math.inf
         self.sample_s: dict[str, float] = {}
+        self.segments: list[dict] = []  # earlier sittings of a resumed run
+        self.checkpoints = 0
+        self.checkpoint_s = 0.0         # wall time spent writing checkpoints [s]
+        self._resume: tuple[dict, dict] | None = None
+
+    @classmethod
+    def resume(cls, folder: str | Path, end_time: float | None = None, threads: int | None = None,
+               progress: bool | None = None) -> "Simulation":
+        """The run whose checkpoint is in ``folder``, ready to ``run()`` on from it to its end
+        time (or a later ``end_time`` [s]: a run can be extended). With the same threads it
+        continues bit for bit as the uninterrupted run would have."""
+        folder = Path(folder)
+        arrays, meta = read_checkpoint(folder)
+        raw = dict(meta["case"])
+        src = raw.get("source", "")
+        if src and not src.startswith("<") and not Path(src).is_absolute():
+            raw["source"] = str(Path(meta["cwd"]) / src)  # motion files are found beside it
+        case = Case.model_validate(raw)
+        end = meta["end_time"] if end_time is None else end_time
+        if end <= meta["driver"]["t"] + SAME_INSTANT:
+            raise CheckpointError(folder / "checkpoint.npz", f"the run already reached t = {meta['driver']['t']:.6g} s "
+                                  f"(its end time {meta['end_time']:g} s); give a later end time to extend it")
+        if threads is None:
+            threads = min(meta["threads"], numba.config.NUMBA_NUM_THREADS)
+        sim = cls(case, out_dir=folder, end_time=end, threads=threads, write_vtk=meta["write_vtk"],
+                  progress=progress, measurements=meta["with_measurements"], force=True)
+        sim._resume = (arrays, meta)
+        return sim
 
     # the model's state, for callbacks and scripts
     particles = property(lambda s: s.model.particles)
@@ -149,79 +244,178 @@ class Simulation:
         for s in due:
             s.passed(self.t)
 
+    # ------------------------------------------------------------------ checkpoint
+
+    def _driver_state(self, schedules) -> dict:
+        return {"t": self.t, "steps": self.steps, "landings": self.landings, "dt_min": self.dt_min_seen,
+                "dt_max": self.dt_max_seen, "dt_cfl_min": self.dt_cfl_min,
+                "schedules": [[s.interval, s.k] for s in schedules]}
+
+    def _restore_driver(self, d: dict, schedules) -> None:
+        self.t, self.steps, self.landings = d["t"], d["steps"], d["landings"]
+        self.dt_min_seen, self.dt_max_seen, self.dt_cfl_min = d["dt_min"], d["dt_max"], d["dt_cfl_min"]
+        ks = {interval: k for interval, k in d["schedules"]}
+        for s in schedules:
+            if s.interval in ks:
+                s.k = ks[s.interval]
+            else:  # a callback added on resume: due from the next instant on
+                s.passed(self.t)
+
+    def _checkpoint(self, schedules, wall_s: float, status: str) -> None:
+        w0 = time.perf_counter()
+        arrays, scalars = self.model.state()
+        meta = {"status": status, "sphflume": __version__, "case": self.case.model_dump(mode="json"),
+                "cwd": os.getcwd(), "end_time": self.end_time, "threads": self.threads,
+                "write_vtk": self.write_vtk, "with_measurements": self.with_measurements,
+                "model": scalars, "driver": self._driver_state(schedules),
+                "measurements": {m.name: m.state() for m in self.measurements},
+                "files": self.folder.positions(), "segments": self.segments + [self._segment(wall_s, status)],
+                "sample_s": self.sample_s, "checkpoints": self.checkpoints + 1}
+        write_checkpoint(self.out_dir, arrays, meta)
+        self.checkpoints += 1
+        self.checkpoint_s += time.perf_counter() - w0
+
+    def _segment(self, wall_s: float, status: str) -> dict:
+        return {"from_t": self._t_start, "to_t": self.t, "steps": self.steps - self._steps_start,
+                "wall_s": wall_s, "status": status, "started": self._started}
+
     # ------------------------------------------------------------------ run
 
-    def run(self) -> Run:
+    def run(self, max_steps: int | None = None) -> Run:
         """Advance to the end time, writing frames and measurements and calling callbacks;
         returns the run's results (:class:`~sphflume.io.results.Run`).
 
-        An unstable run stops at once: the state it reached is written as a last frame,
-        ``run.json`` records the diagnosis, and :class:`~sphflume.engine.watch.Unstable` is raised.
+        ``run.json`` is written at the start (status ``running``), at every checkpoint and at
+        the end: ``completed``; ``interrupted`` (SIGINT/SIGTERM, checkpointed: resumable);
+        ``paused`` (``max_steps`` steps taken, checkpointed); ``unstable`` (the state it reached
+        is written as a last frame, the diagnosis recorded, and
+        :class:`~sphflume.engine.watch.Unstable` raised); ``failed`` (an error, re-raised).
         """
         model = self.model
-        self.out_dir.mkdir(parents=True, exist_ok=True)
-        skip = set() if self.write_vtk else {"frames"}
-        if not self.with_measurements:
-            skip |= {cls.name for cls in measure.TABLE if cls.name != "frames"}
-        self.measurements = measure.build(model, self.case, self.out_dir, skip)
-        schedules = self._schedules()
-        status, diagnosis, details = "completed", "", {}
-        t_compile = time.perf_counter()
-        model.evaluate()  # compiles the loops, outside the timed stepping
-        evaluations0 = model.evaluations
-        sorts0, refreshes0 = model.sorts, model.refreshes
-        try:
-            model.check(0.0, 0, math.inf)  # the initial state itself
-            self._sample_due(schedules)  # t = 0, which also compiles the measurements' loops
-        except Unstable as err:
-            status, diagnosis, details = "unstable", err.diagnosis, err.details
-        compile_s = time.perf_counter() - t_compile
-        self.sample_s.clear()
-        wall0 = time.perf_counter()
-        with _progress(self.progress, self.case.name, self.end_time) as bar:
-            last_bar = 0.0
+        resume = self._resume
+        if resume is not None:
+            files = resume[1]["files"]
+            self.folder = RunFolder(self.out_dir, files["offsets"], files["frames"])
+        self.folder.claim("resume" if resume else ("overwrite" if self.overwrite else "new"))
+        self._started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
+        status, diagnosis, details = "running", "", {}
+        compile_s, wall, wall0 = 0.0, 0.0, None
+        counts0 = (model.evaluations, model.sorts, model.refreshes)
+        schedules: list[Schedule] = []
+        whole = True  # the state is between steps (a checkpoint of it is good)
+        error = None
+        with _StopRequests() as stop:
             try:
-                while status == "completed" and self.t < self.end_time - SAME_INSTANT:
-                    target = min([self.end_time] + [s.next_t for s in schedules])
-                    gap = target - self.t
-                    dt, dt_cfl = model.advance(self.t, landing_rule(gap))
-                    if dt == gap:
-                        self.t = target  # exactly, not t + dt rounded
-                        self.landings += 1
-                    else:
-                        self.t += dt
-                    self.steps += 1
-                    self.dt_min_seen = min(self.dt_min_seen, dt)
-                    self.dt_max_seen = max(self.dt_max_seen, dt)
-                    self.dt_cfl_min = min(self.dt_cfl_min, dt_cfl)
-                    model.check(self.t, self.steps, dt_cfl)  # the CFL step is what collapses
-                    self._sample_due(schedules)
-                    now = time.perf_counter()
-                    if bar is not None and now - last_bar > 0.25:
-                        last_bar = now
-                        rate = self.steps / max(now - wall0, 1e-9)
-                        bar.update(min(self.t, self.end_time), rate=f"{rate:,.0f} steps/s")
+                self._t_start, self._steps_start = self.t, self.steps
+                write_json(self.out_dir / "run.json", {"status": "running", "case": self.case.model_dump(mode="json"),
+                                                       "started": self._started, "pid": os.getpid()})
+                skip = set() if self.write_vtk else {"frames"}
+                if not self.with_measurements:
+                    skip |= {cls.name for cls in measure.TABLE if cls.name != "frames"}
+                self.measurements = measure.build(model, self.case, self.folder, skip)
+                schedules = self._schedules()
+                t_compile = time.perf_counter()
+                model.evaluate()  # compiles the loops, outside the timed stepping
+                if resume is not None:
+                    self._restore(resume, schedules)
+                counts0 = (model.evaluations, model.sorts, model.refreshes)  # the samples at t = 0 count
+                if resume is None:
+                    model.check(0.0, 0, math.inf)  # the initial state itself
+                    self._sample_due(schedules)  # t = 0, which also compiles the measurements' loops
+                compile_s = time.perf_counter() - t_compile
+                self.sample_s = dict(resume[1]["sample_s"]) if resume else {}
+                status = "completed"
+                wall0 = last_checkpoint = time.perf_counter()
+                every = self.case.output.checkpoint_interval
+                with _progress(self.progress, self.case.name, self.end_time) as bar:
+                    last_bar = 0.0
+                    stop.defer = True
+                    while self.t < self.end_time - SAME_INSTANT:
+                        whole = False
+                        target = min([self.end_time] + [s.next_t for s in schedules])
+                        gap = target - self.t
+                        dt, dt_cfl = model.advance(self.t, landing_rule(gap))
+                        if dt == gap:
+                            self.t = target  # exactly, not t + dt rounded
+                            self.landings += 1
+                        else:
+                            self.t += dt
+                        self.steps += 1
+                        self.dt_min_seen = min(self.dt_min_seen, dt)
+                        self.dt_max_seen = max(self.dt_max_seen, dt)
+                        self.dt_cfl_min = min(self.dt_cfl_min, dt_cfl)
+                        model.check(self.t, self.steps, dt_cfl)  # the CFL step is what collapses
+                        self._sample_due(schedules)
+                        whole = True
+                        now = time.perf_counter()
+                        if stop.signum is not None:
+                            status = "interrupted"
+                            diagnosis = f"stopped by {signal.Signals(stop.signum).name} at t = {self.t:.6g} s"
+                            details = {"signal": signal.Signals(stop.signum).name}
+                            break
+                        if max_steps is not None and self.steps - self._steps_start >= max_steps:
+                            status, diagnosis = "paused", f"paused after {max_steps} steps, at t = {self.t:.6g} s"
+                            break
+                        if now - last_checkpoint >= every:
+                            self._checkpoint(schedules, now - wall0, "running")
+                            write_json(self.out_dir / "run.json",
+                                       self._summary("running", "", {}, now - wall0, compile_s, counts0))
+                            last_checkpoint = time.perf_counter()
+                        if bar is not None and now - last_bar > 0.25:
+                            last_bar = now
+                            rate = (self.steps - self._steps_start) / max(now - wall0, 1e-9)
+                            bar.update(min(self.t, self.end_time), rate=f"{rate:,.0f} steps/s")
+                    stop.defer = False
+                    if bar is not None:
+                        bar.update(min(self.t, self.end_time), rate="")
             except Unstable as err:
                 status, diagnosis, details = "unstable", err.diagnosis, err.details
-            except KeyboardInterrupt:
-                status, diagnosis = "interrupted", "stopped by the user"
-            if bar is not None:
-                bar.update(min(self.t, self.end_time), rate="")
-        wall = time.perf_counter() - wall0
-        for m in self.measurements:
-            m.close(model, self.t, status)
-        counts = dict(evaluations=model.evaluations - evaluations0, sorts=model.sorts - sorts0,
-                      refreshes=model.refreshes - refreshes0)
-        info = self._summary(status, diagnosis, details, wall, compile_s, counts)
-        write_json(self.out_dir / "run.json", info)
+                whole = False  # keep the last good checkpoint, not this state
+            except (Interrupted, KeyboardInterrupt) as err:
+                signum = err.signum if isinstance(err, Interrupted) else signal.SIGINT
+                name = signal.Signals(signum).name
+                when = f"at t = {self.t:.6g} s" if wall0 is not None else "while setting up (compiling)"
+                status, diagnosis, details = "interrupted", f"stopped by {name} {when}", {"signal": name}
+            except Exception as err:  # a fault of ours or of the machine: recorded, then raised
+                status, diagnosis, details = "failed", f"{type(err).__name__}: {err}", {}
+                whole, error = False, err
+            wall = time.perf_counter() - wall0 if wall0 is not None else 0.0
+            stop.defer = False
+            try:
+                if whole and wall0 is not None and status in ("completed", "interrupted", "paused"):
+                    self._checkpoint(schedules, wall, status)
+                for m in self.measurements:
+                    m.close(model, self.t, status)
+                counts = (model.evaluations, model.sorts, model.refreshes)
+                info = self._summary(status, diagnosis, details, wall, compile_s, counts0, counts)
+                write_json(self.out_dir / "run.json", info)
+            finally:
+                self.folder.release()
+        if error is not None:
+            raise error
         if status == "unstable":
             raise Unstable(diagnosis, details)
         return Run(self.out_dir, info)
 
-    def _summary(self, status, diagnosis, details, wall, compile_s, counts) -> dict:
+    def _restore(self, resume, schedules) -> None:
+        arrays, meta = resume
+        self.model.restore(arrays, meta["model"])
+        self._restore_driver(meta["driver"], schedules)
+        states = meta["measurements"]
+        for m in self.measurements:
+            if m.name in states:
+                m.restore(states[m.name])
+        self.segments = list(meta["segments"])
+        self.checkpoints = meta["checkpoints"]
+        self._t_start, self._steps_start = self.t, self.steps
+
+    def _summary(self, status, diagnosis, details, wall, compile_s, counts0, counts=None) -> dict:
         model, p = self.model, self.model.particles
         d = model.describe()
+        counts = counts or (model.evaluations, model.sorts, model.refreshes)
         sampling = sum(self.sample_s.values())
+        segments = self.segments + [self._segment(wall, status)]
+        wall_total = sum(s["wall_s"] for s in segments)
         return {
             "status": status,
             "diagnosis": diagnosis,
@@ -239,22 +433,26 @@ class Simulation:
             "gauges": [g.model_dump() for g in self.case.gauges],
             "pressure_probes": [g.model_dump() for g in self.case.pressure_probes],
             "forces": [g.model_dump() for g in self.case.forces],
+            "end_time": self.end_time,
             "t_end": self.t,
             "steps": self.steps,
             "landed_steps": self.landings,
-            "force_evaluations": counts["evaluations"],
-            "sorts": counts["sorts"],
-            "refreshes": counts["refreshes"],
+            "force_evaluations": counts[0] - counts0[0],  # this sitting's
+            "sorts": counts[1] - counts0[1],
+            "refreshes": counts[2] - counts0[2],
             "dt": {"min": self.dt_min_seen if self.steps else None, "max": self.dt_max_seen if self.steps else None,
                    "mean": self.t / self.steps if self.steps else None,
                    "cfl_min": self.dt_cfl_min if self.steps else None},
             "max_density_variation": model.watch.max_density_variation,
             "compile_s": compile_s,  # the first evaluation and the samples at t = 0 (compiling their loops)
-            "wall_s": wall,
+            "wall_s": wall_total,    # every sitting's stepping, a resumed run's earlier ones too
+            "sittings": segments,
+            "checkpoints": {"written": self.checkpoints, "interval_s": self.case.output.checkpoint_interval,
+                            "this_sitting_s": self.checkpoint_s},
             # where the wall time went: sampling (each measurement, callback and writer) and the rest
-            "timing_s": {"sampling": sampling, "stepping": wall - sampling,
+            "timing_s": {"sampling": sampling, "stepping": wall_total - sampling,
                          **{f"sample_{k}": v for k, v in self.sample_s.items()}},
-            "particle_steps_per_s": p.n * self.steps / wall if wall > 0 else None,
+            "particle_steps_per_s": p.n * self.steps / wall_total if wall_total > 0 else None,
         }
 
 

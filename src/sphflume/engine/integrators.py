@@ -144,6 +144,9 @@ class Verlet:
     def state(self) -> dict:
         return {"count": self.count}
 
+    def restore(self, state: dict) -> None:
+        self.count = state["count"]
+
 
 class Symplectic:
     """Symplectic position-Verlet scheme (Leimkuhler 1997), second order, two force
@@ -172,6 +175,9 @@ class Symplectic:
 
     def state(self) -> dict:
         return {}
+
+    def restore(self, state: dict) -> None:
+        pass
 
 
 def _check_layout(integrator, p) -> None:

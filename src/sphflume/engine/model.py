@@ -264,6 +264,50 @@ class Model:
         """Total fluid mass [kg per m width]."""
         return self.particles.n_fluid * self.params.mass
 
+    # ------------------------------------------------------------------ checkpoint
+
+    def _arrays(self) -> dict[str, np.ndarray]:
+        p, c, r = self.particles, self.cells, self.rates
+        return {"f": p.f, "kind": p.kind, "body": p.body, "solid": p.solid, "pid": p.pid,
+                "ax": r.ax, "az": r.az, "drho": r.drho, "pr2": self.pr2, "cs": self.cs, "vol": self.vol,
+                "p": self._p, "tau_xx": self.tau[0], "tau_xz": self.tau[1], "tau_zz": self.tau[2],
+                "keys_sorted": self.keys_sorted, "cell_keys": c.keys, "cell_perm": c.perm,
+                "cell_start": c.cell_start, "board_motion": self.board_motion}
+
+    def state(self) -> tuple[dict[str, np.ndarray], dict]:
+        """Everything a run changes: (arrays, JSON-safe scalars). With ``restore`` a model built
+        from the same case continues exactly as this one would (the particles' order included,
+        which fixes the order of every sum)."""
+        r, g = self.rates, self.guard
+        scalars = {"a2max": r.a2max, "dt_cv": r.dt_cv, "evaluations": self.evaluations, "sorts": self.sorts,
+                   "refreshes": self.refreshes, "fresh": self._fresh, "p_fresh": self._p_fresh,
+                   "integrator": self.integrator.state(),
+                   "guard": {"corrections": g.corrections, "deepest": g.deepest} if g else None,
+                   "watch": {"max_density_variation": self.watch.max_density_variation,
+                             "density_variation": self.watch.density_variation}}
+        return {k: v.copy() for k, v in self._arrays().items()}, scalars
+
+    def restore(self, arrays: dict[str, np.ndarray], scalars: dict) -> None:
+        """Put back a state from ``state()`` of a model of the same case; a ValueError if the
+        arrays do not fit this model (another case, resolution or scheme)."""
+        for name, mine in self._arrays().items():
+            theirs = arrays.get(name)
+            if theirs is None or theirs.shape != mine.shape or theirs.dtype != mine.dtype:
+                got = "missing" if theirs is None else f"{theirs.dtype}{list(theirs.shape)}"
+                raise ValueError(f"checkpoint array '{name}' is {got}, this model has "
+                                 f"{mine.dtype}{list(mine.shape)}: not a checkpoint of this case")
+            np.copyto(mine, theirs)
+        r = self.rates
+        r.a2max, r.dt_cv = scalars["a2max"], scalars["dt_cv"]
+        self.evaluations, self.sorts, self.refreshes = scalars["evaluations"], scalars["sorts"], scalars["refreshes"]
+        self._fresh, self._p_fresh = scalars["fresh"], scalars["p_fresh"]
+        self.integrator.restore(scalars["integrator"])
+        if self.guard is not None and scalars["guard"] is not None:
+            self.guard.corrections = scalars["guard"]["corrections"]
+            self.guard.deepest = scalars["guard"]["deepest"]
+        self.watch.max_density_variation = scalars["watch"]["max_density_variation"]
+        self.watch.density_variation = scalars["watch"]["density_variation"]
+
     def describe(self) -> dict:
         p = self.particles
         return {"particles": {"fluid": p.n_fluid, "boundary": p.n_boundary, "total": p.n,

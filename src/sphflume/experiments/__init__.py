@@ -1,6 +1,7 @@
 """The laboratory experiments the thesis reproduces, as comparisons of a run with the
 measurements (and the thesis' SPHysics results): one module per experiment, each offering
-``CASE``, ``TITLE`` and ``compare(run, figdir) → (intro, rows, figures, notes)``."""
+``CASE``, ``TITLE``, ``NEEDS`` (the series its report reads) and
+``compare(run, figdir) → (intro, rows, figures, notes)``."""
 from __future__ import annotations
 
 import importlib

@@ -12,6 +12,8 @@ from sphflume.experiments.common import case_of, density_rows, draw_records, run
 
 CASE = "esteban2008"
 TITLE = "Esteban et al. (2008) — dam-break bore onto a caisson"
+#: The run's time series this report reads (``Run.require``); the others it uses if present.
+NEEDS = ("gauges", "forces")
 MEASURED = {"mid_peak": 0.078, "mid_reflected": 0.102, "inc_peak": 0.20, "inc_time": 4.35}
 THESIS = {"mid_peak": 0.10, "mid_reflected": 0.086, "inc_peak": 0.20}
 

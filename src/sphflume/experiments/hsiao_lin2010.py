@@ -16,6 +16,8 @@ from sphflume.experiments.common import (bed_z, case_of, density_rows, draw_reco
 
 CASE = "hsiao_lin2010"
 TITLE = "Hsiao & Lin (2010) — solitary wave on a seawall"
+#: The run's time series this report reads (``Run.require``); the others it uses if present.
+NEEDS = ("gauges", "forces", "pressure", "overtopping")
 # figures the thesis quotes (§6.1.3): its reading of the paper, and its own SPHysics results
 THESIS_READING = {"WG1": 0.062, "WG3": 0.070, "WG10": 0.082}
 THESIS_SPH = {"WG1": 0.057, "WG3": 0.052, "WG10": 0.060}

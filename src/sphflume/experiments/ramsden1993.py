@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 
-from sphflume.io.output import read_vtu
 from sphflume.io.report import Figure, Row, plot_series
 from sphflume.io.results import Run, peak
 from sphflume.experiments.common import (bed_z, case_of, density_rows, draw_records, run_line, snapshot_figures,
@@ -17,6 +16,8 @@ from sphflume.engine.particles import FLUID
 
 CASE = "ramsden1993"
 TITLE = "Ramsden (1993) — solitary wave, breaking, bore impact on a wall"
+#: The run's time series this report reads (``Run.require``); the others it uses if present.
+NEEDS = ("gauges", "forces")
 TABLE_4_1 = {"H0/h0": 0.288, "H_b": 0.203, "H_b/h_b": 1.21, "x_b": 15.6, "H": 0.049, "c_w": 1.26}
 THESIS = {"H0/h0": 0.290, "x_b": 15.0, "H_b/h_b": 1.2, "F": 4.6}  # §6.1.1, high resolution
 F_MEASURED = 4.5  # N on the instrumented section
@@ -119,8 +120,8 @@ def compare(run: Run, figdir: Path):
     # the still-water level (a sheet on the wall is too thin for a fluid-fraction gauge)
     dx = run.info["case"]["resolution"]["dx"]
     tops = []
-    for _, path in run.frames:
-        fr = read_vtu(path)
+    for k in range(len(run.frames)):
+        fr = run.frame(k)
         pts, fl = fr["points"], fr["type"] == FLUID
         near = fl & (pts[:, 0] > WALL - 3 * dx)
         if near.any():

@@ -21,10 +21,12 @@ _VTK_TYPES = {"Float64": np.float64, "Float32": np.float32, "Int8": np.int8, "UI
 class VtkWriter:
     """Writes particles as ``<folder>/particles_NNNN.vtu`` and ``<folder>/particles.pvd``."""
 
-    def __init__(self, folder: Path):
+    def __init__(self, folder: Path, frames: list | None = None):
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
-        self.frames: list[tuple[float, str]] = []
+        self.frames: list[tuple[float, str]] = [(float(t), str(f)) for t, f in (frames or [])]
+        if frames is not None:
+            self._write_pvd()  # resuming: the collection lists only the checkpoint's frames
 
     def write(self, t: float, particles, pressure: np.ndarray) -> Path:
         """Write one frame at time ``t`` [s]: position, velocity, density, pressure [Pa] (given
@@ -61,17 +63,37 @@ class VtkWriter:
 
 
 class CsvLog:
-    """A time series written row by row and flushed, so a run that stops keeps every row."""
+    """A time series written row by row and flushed, so a run that stops keeps every row.
 
-    def __init__(self, path: Path, columns: list[str]):
+    ``resume_at`` [bytes]: continue an existing file from that length (a checkpoint's), cutting
+    off whatever was written after it."""
+
+    def __init__(self, path: Path, columns: list[str], resume_at: int | None = None):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._fh = open(self.path, "w", newline="")
-        self._fh.write(",".join(["t"] + list(columns)) + "\n")
+        header = ",".join(["t"] + list(columns)) + "\n"
+        if resume_at is not None and self.path.is_file() and self.path.stat().st_size >= resume_at:
+            self._fh = open(self.path, "r+", newline="")
+            if self._fh.readline() != header:
+                self._fh.close()
+                raise ValueError(f"{self.path}: its columns are not this run's; cannot resume it")
+            self._fh.seek(resume_at)
+            self._fh.truncate()
+        else:
+            if resume_at is not None:
+                raise ValueError(f"{self.path}: missing or shorter than at the checkpoint "
+                                 f"({resume_at} bytes); cannot resume it")
+            self._fh = open(self.path, "w", newline="")
+            self._fh.write(header)
+            self._fh.flush()  # a run stopped before its first row still leaves the header
 
     def row(self, t: float, values, fmt: str = ".6g") -> None:
         self._fh.write(",".join([f"{t:.6f}"] + [format(float(v), fmt) for v in values]) + "\n")
         self._fh.flush()
+
+    def tell(self) -> int:
+        """Bytes written so far (every row is flushed)."""
+        return self._fh.tell()
 
     def close(self) -> None:
         self._fh.close()

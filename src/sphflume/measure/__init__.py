@@ -4,6 +4,7 @@
 its schedule (``measure.base``). A new measurement is a module with a ``Measurement`` subclass
 and one line here.
 """
+from sphflume.io.folder import RunFolder
 from sphflume.measure.base import Measurement
 from sphflume.measure.boards import BoardLog
 from sphflume.measure.forces import ForceLog
@@ -26,7 +27,11 @@ TABLE: tuple[type[Measurement], ...] = (
 
 
 def build(model, case, folder, skip=()) -> list[Measurement]:
-    """Every measurement of ``TABLE`` the case asks for, less those named in ``skip``."""
+    """Every measurement of ``TABLE`` the case asks for, less those named in ``skip``; ``folder``
+    an ``io.folder.RunFolder`` (or a path: a new one there)."""
+    if not isinstance(folder, RunFolder):
+        folder = RunFolder(folder)
+        folder.path.mkdir(parents=True, exist_ok=True)
     return [cls(model, case, folder) for cls in TABLE if cls.name not in skip and cls.wanted(case)]
 
 

@@ -6,10 +6,13 @@ all the measurements due at that instant together, refreshes the model once if a
 declares ``needs_refresh`` (one sort and one state pass however many sample), and calls
 ``sample(model, t)`` on each. ``close(model, t, status)`` is called once when the run stops,
 whatever the status.
+
+A measurement opens its files through the run folder (``folder.csv(name, columns)``,
+``folder.vtk()``: ``io.folder``), which puts them back where a checkpoint left them when the run
+resumes. One that keeps more than its file between samples gives it in ``state()`` and takes it
+back in ``restore(state)`` (the checkpoint carries it).
 """
 from __future__ import annotations
-
-from pathlib import Path
 
 
 class Measurement:
@@ -24,11 +27,18 @@ class Measurement:
         """Whether the case asks for this measurement."""
         raise NotImplementedError
 
-    def __init__(self, model, case, folder: Path):
-        self.folder = Path(folder)
+    def __init__(self, model, case, folder):
+        self.folder = folder  # an io.folder.RunFolder (folder / name is a path in it)
 
     def sample(self, model, t: float) -> None:
         raise NotImplementedError
 
     def close(self, model, t: float, status: str) -> None:
         pass
+
+    def state(self) -> dict:
+        """What the measurement holds besides its files (JSON-safe), for a checkpoint."""
+        return {}
+
+    def restore(self, state: dict) -> None:
+        """Take back what ``state()`` gave, on a resume."""

@@ -1,9 +1,7 @@
 """The moving boards' trajectories, as the thesis' figs 6-1 and 6-13 show them."""
 from __future__ import annotations
 
-from pathlib import Path
 
-from sphflume.io.output import CsvLog
 from sphflume.measure.base import Measurement
 
 
@@ -16,11 +14,11 @@ class BoardLog(Measurement):
     def wanted(cls, case):
         return bool(case.wavemakers or case.gates)
 
-    def __init__(self, model, case, folder: Path):
+    def __init__(self, model, case, folder):
         super().__init__(model, case, folder)
         self.interval = min(0.01, case.time.output_interval)
         self.laws = model.boards
-        self.log = CsvLog(self.folder / "wavemakers.csv",
+        self.log = folder.csv("wavemakers.csv",
                           [f"{c}{k}" for k in range(len(self.laws)) for c in ("X", "U")])
 
     def sample(self, model, t: float) -> None:

@@ -15,12 +15,11 @@ thesis' plain method, which reads low by ≈ ρ g n_z·offset in still water).
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
 from sphflume.engine.particles import FLUID
-from sphflume.io.output import CsvLog, read_series
+from sphflume.io.output import read_series
 from sphflume.measure.base import Measurement
 from sphflume.measure.sampling import bin_means
 from sphflume.setup.faces import face_of
@@ -78,13 +77,13 @@ class ForceLog(Measurement):
     def wanted(cls, case):
         return bool(case.forces)
 
-    def __init__(self, model, case, folder: Path):
+    def __init__(self, model, case, folder):
         super().__init__(model, case, folder)
         self.interval = case.interval("force")
         self.probes = probes = case.forces
         self.columns = [SamplingColumn(case, k, pr) if pr.method == "sampling" else None
                         for k, pr in enumerate(probes)]
-        self.log = CsvLog(self.folder / "forces.csv", [f"{p.name}_{c}" for p in probes for c in ("Fx", "Fz")])
+        self.log = folder.csv("forces.csv", [f"{p.name}_{c}" for p in probes for c in ("Fx", "Fz")])
 
     def sample(self, model, t: float) -> None:
         vals = []

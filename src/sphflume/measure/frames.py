@@ -1,9 +1,7 @@
 """Particle frames for ParaView, every ``time.output_interval`` (``io.output.VtkWriter``)."""
 from __future__ import annotations
 
-from pathlib import Path
 
-from sphflume.io.output import VtkWriter
 from sphflume.measure.base import Measurement
 
 
@@ -17,10 +15,10 @@ class Frames(Measurement):
     def wanted(cls, case):
         return case.output.vtk
 
-    def __init__(self, model, case, folder: Path):
+    def __init__(self, model, case, folder):
         super().__init__(model, case, folder)
         self.interval = case.time.output_interval
-        self.writer = VtkWriter(self.folder)
+        self.writer = folder.vtk()
 
     @property
     def frames(self):

@@ -15,11 +15,10 @@ found on a grid of spacing dz/4 and refined by linear interpolation between its 
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
-from sphflume.io.output import CsvLog, read_series
+from sphflume.io.output import read_series
 from sphflume.measure.base import Measurement
 from sphflume.setup.case import CaseError
 
@@ -33,7 +32,7 @@ class WaveGauges(Measurement):
     def wanted(cls, case):
         return bool(case.gauges)
 
-    def __init__(self, model, case, folder: Path):
+    def __init__(self, model, case, folder):
         super().__init__(model, case, folder)
         self.interval = case.interval("gauges")
         gauges = case.gauges
@@ -45,7 +44,7 @@ class WaveGauges(Measurement):
         nz = self.zs.size
         self.px = np.repeat(self.x, nz)
         self.pz = np.tile(self.zs, self.x.size)
-        self.log = CsvLog(self.folder / "gauges.csv", self.names)
+        self.log = folder.csv("gauges.csv", self.names)
 
     def surface(self, model) -> np.ndarray:
         """Surface elevation [m] at every gauge now (NaN where the gauge is dry)."""
@@ -80,7 +79,7 @@ class PressureProbes(Measurement):
     def wanted(cls, case):
         return bool(case.pressure_probes or case.face_probes)
 
-    def __init__(self, model, case, folder: Path):
+    def __init__(self, model, case, folder):
         from sphflume.setup.faces import face_probe_points
         super().__init__(model, case, folder)
         self.interval = case.interval("pressure")
@@ -98,7 +97,7 @@ class PressureProbes(Measurement):
                 raise CaseError(case.source, "face_probes", f"probe {name} at ({x:.4g}, {z:.4g}) is outside the domain")
         self.px = np.array(px, float)
         self.pz = np.array(pz, float)
-        self.log = CsvLog(self.folder / "pressure.csv", self.names)
+        self.log = folder.csv("pressure.csv", self.names)
 
     def pressure(self, model) -> np.ndarray:
         """Pressure [Pa] at every probe now."""

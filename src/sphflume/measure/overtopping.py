@@ -9,7 +9,6 @@ written when the run closes; during the run the file holds V and the last one-si
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
@@ -26,7 +25,7 @@ class OvertoppingLog(Measurement):
     def wanted(cls, case):
         return bool(case.overtopping)
 
-    def __init__(self, model, case, folder: Path):
+    def __init__(self, model, case, folder):
         super().__init__(model, case, folder)
         self.interval = case.interval("overtopping")
         sections = case.overtopping
@@ -34,7 +33,8 @@ class OvertoppingLog(Measurement):
         self.names = [s.name for s in sections]
         self.vol = model.params.mass / model.params.rho0
         self.path = self.folder / "overtopping.csv"
-        self.log = CsvLog(self.path, [f"{n}_{c}" for n in self.names for c in ("V", "Q")])
+        # closing rewrites the file (central differences), so a resume rebuilds it from state()
+        self.log = folder.csv("overtopping.csv", [f"{n}_{c}" for n in self.names for c in ("V", "Q")], rebuilt=True)
         self.n0 = None
         self.t, self.V = [], []
 
@@ -47,11 +47,23 @@ class OvertoppingLog(Measurement):
         return (n - self.n0) * self.vol
 
     def sample(self, model, t: float) -> None:
-        V = self.volumes(model)
+        self._row(t, self.volumes(model))
+
+    def _row(self, t: float, V: np.ndarray) -> None:
         Q = (V - self.V[-1]) / (t - self.t[-1]) if self.t and t > self.t[-1] else np.zeros_like(V)
         self.t.append(t)
         self.V.append(V)
         self.log.row(t, np.stack([V, Q], 1).ravel(), ".7g")
+
+    def state(self) -> dict:
+        return {"n0": None if self.n0 is None else self.n0.tolist(), "t": list(self.t),
+                "V": [v.tolist() for v in self.V]}
+
+    def restore(self, state: dict) -> None:
+        self.n0 = None if state["n0"] is None else np.array(state["n0"], float)
+        self.t, self.V = [], []
+        for t, V in zip(state["t"], state["V"]):  # the rows as the run wrote them
+            self._row(t, np.array(V, float))
 
     def close(self, model, t, status) -> None:
         self.log.close()

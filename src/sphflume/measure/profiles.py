@@ -2,11 +2,9 @@
 height range at one x (the thesis' VELOCITY option of its extraction code, appendix A)."""
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
-from sphflume.io.output import CsvLog
 from sphflume.measure.base import Measurement
 from sphflume.measure.sampling import bin_means
 from sphflume.engine.particles import FLUID
@@ -26,7 +24,7 @@ class VelocityProfiles(Measurement):
     def wanted(cls, case):
         return bool(case.velocity_profiles)
 
-    def __init__(self, model, case, folder: Path):
+    def __init__(self, model, case, folder):
         super().__init__(model, case, folder)
         self.interval = case.interval("velocity")
         self.profiles = profiles = case.velocity_profiles
@@ -37,7 +35,7 @@ class VelocityProfiles(Measurement):
             half = 0.5 * (vp.width if vp.width is not None else 2.0 * dx)
             self.boxes.append((vp.x - half, vp.x + half, np.linspace(vp.z[0], vp.z[1], vp.boxes + 1)))
             cols += [f"{vp.name}_{k + 1}_{c}" for k in range(vp.boxes) for c in ("u", "w")]
-        self.log = CsvLog(self.folder / "velocity.csv", cols)
+        self.log = folder.csv("velocity.csv", cols)
 
     def profiles_now(self, model) -> np.ndarray:
         """Mean u, w [m/s] of every box now."""

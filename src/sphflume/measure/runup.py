@@ -13,12 +13,10 @@ Particle positions alone decide it (no interpolation): a sample needs no sort.
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
 from sphflume.engine.particles import FLUID
-from sphflume.io.output import CsvLog
 from sphflume.measure.base import Measurement
 from sphflume.setup.faces import runup_chain
 
@@ -77,7 +75,7 @@ class RunupLog(Measurement):
     def wanted(cls, case):
         return bool(case.runup)
 
-    def __init__(self, model, case, folder: Path):
+    def __init__(self, model, case, folder):
         super().__init__(model, case, folder)
         self.interval = case.interval("runup")
         dx = case.resolution.dx
@@ -88,7 +86,7 @@ class RunupLog(Measurement):
         self.wet = [g.wet if g.wet is not None else 2.0 * case.resolution.h for g in case.runup]
         self.gap = [g.gap if g.gap is not None else 2.0 * dx for g in case.runup]
         self.behind = dx  # a particle pressed a little through the wall line still wets it
-        self.log = CsvLog(self.folder / "runup.csv", [f"{n}_{c}" for n in self.names for c in ("z", "x")])
+        self.log = folder.csv("runup.csv", [f"{n}_{c}" for n in self.names for c in ("z", "x")])
 
     def tips(self, model) -> np.ndarray:
         """[z, x] of every gauge's wet tip now, as one flat array (NaN where dry)."""

@@ -19,6 +19,43 @@ def signed_area(pts) -> float:
     return 0.5 * sum(x0 * z1 - x1 * z0 for (x0, z0), (x1, z1) in zip(pts, pts[1:] + pts[:1]))
 
 
+def _orientation(a, b, c) -> float:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def segments_cross(a, b, c, d) -> bool:
+    """Whether the closed segments ab and cd share a point (touching counts)."""
+    o1, o2, o3, o4 = _orientation(a, b, c), _orientation(a, b, d), _orientation(c, d, a), _orientation(c, d, b)
+    if ((o1 > 0) != (o2 > 0)) and o1 != 0 and o2 != 0 and ((o3 > 0) != (o4 > 0)) and o3 != 0 and o4 != 0:
+        return True
+
+    def on(p, q, r):  # r on segment pq, given collinear
+        return min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and min(p[1], q[1]) <= r[1] <= max(p[1], q[1])
+    return ((o1 == 0 and on(a, b, c)) or (o2 == 0 and on(a, b, d)) or (o3 == 0 and on(c, d, a))
+            or (o4 == 0 and on(c, d, b)))
+
+
+def self_intersection(pts) -> tuple[int, int] | None:
+    """The first pair of edges (i, j) of a closed polygon that meet other than at the corner
+    they share, or None for a simple polygon. Edge i runs from point i to point i+1."""
+    n = len(pts)
+    for i in range(n):
+        a, b = pts[i], pts[(i + 1) % n]
+        for j in range(i + 1, n):
+            if j == i + 1 or (i == 0 and j == n - 1):  # neighbours share a corner
+                c, d = pts[j], pts[(j + 1) % n]
+                # a neighbour folding back along the edge overlaps it: collinear and pointing back
+                shared, other_a, other_b = (b, a, d) if j == i + 1 else (a, b, c)
+                if _orientation(other_a, shared, other_b) == 0 and \
+                        (other_a[0] - shared[0]) * (other_b[0] - shared[0]) + \
+                        (other_a[1] - shared[1]) * (other_b[1] - shared[1]) > 0:
+                    return i, j
+                continue
+            if segments_cross(a, b, pts[j], pts[(j + 1) % n]):
+                return i, j
+    return None
+
+
 def counter_clockwise(pts) -> list:
     """The polygon in counter-clockwise order."""
     return pts[::-1] if signed_area(pts) < 0 else pts

@@ -55,10 +55,15 @@ def case_from_dict(raw: dict, file: str = "<memory>", overrides: dict | None = N
         e = err.errors()[0]
         key = _format_loc(e["loc"], raw)
         msg = e["msg"].removeprefix("Value error, ")
+        if msg.startswith("@"):  # a section's rule about one of its keys (schema._Strict)
+            sub, msg = msg[1:].split(": ", 1)
+            key = f"{key}.{sub}" if key else sub
         if e["type"] == "extra_forbidden":
             msg = "unknown key"
         elif e["type"] == "missing":
             msg = "required key is missing"
+        elif e["type"] == "finite_number":
+            msg = f"must be a finite number, got {e.get('input')!r}"
         elif e["type"] in ("literal_error", "union_tag_invalid"):
             msg = f"{msg} (got {e.get('input')!r})"
         more = f" (and {len(err.errors()) - 1} more problem(s))" if len(err.errors()) > 1 else ""

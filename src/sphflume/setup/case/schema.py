@@ -8,11 +8,12 @@ instead of testing its type.
 from __future__ import annotations
 
 import math
+import re
 from typing import Annotated, ClassVar, Literal, Union
 
 import numpy as np
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
 from sphflume.physics import diffusion, kernels, viscosity
 from sphflume.setup import shapes
@@ -32,8 +33,53 @@ class CaseError(Exception):
         super().__init__(f"{self.file}: {key}: {reason}" if key else f"{self.file}: {reason}")
 
 
+def _holds_bool(value) -> bool:
+    """Whether a raw value is, or holds in a list, a boolean."""
+    if isinstance(value, bool):
+        return True
+    return isinstance(value, (list, tuple)) and any(_holds_bool(v) for v in value)
+
+
+def _takes_bool(annotation) -> bool:
+    """Whether a field's type admits a boolean anywhere (``bool``, ``bool | None``, …)."""
+    if annotation is bool:
+        return True
+    return any(_takes_bool(a) for a in getattr(annotation, "__args__", ()))
+
+
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    """Every section of a case: unknown keys refused, and two rules for every field of every
+    section (rather than one check per field): numbers must be finite, and a boolean is not a
+    number (pydantic would read ``true`` as 1.0)."""
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_bool_for_numbers(cls, data):
+        if isinstance(data, dict):
+            for name, v in data.items():
+                field = cls.model_fields.get(name)
+                if field is not None and _holds_bool(v) and not _takes_bool(field.annotation):
+                    # "@key:" tells the loader which key of this section it is (the error's
+                    # location is the section's: a model validator has no field)
+                    raise ValueError(f"@{name}: expected a number or text, got a boolean "
+                                     f"({str(v).lower()})")
+        return data
+
+
+#: Characters a probe's name may hold: it becomes a CSV column header (``{name}_Fx``, …).
+SAFE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.+\-]*")
+
+
+def _safe_name(v: str) -> str:
+    if not SAFE_NAME.fullmatch(v):
+        raise ValueError(f"{v!r} is not a safe column name: use letters, digits and _ . + - "
+                         "(no spaces, commas, quotes or line breaks)")
+    return v
+
+
+#: A measurement's name: non-empty and safe as a CSV column header.
+Name = Annotated[str, Field(min_length=1), AfterValidator(_safe_name)]
 
 
 def _ordered(v: Pair, what: str = "range") -> Pair:
@@ -156,6 +202,8 @@ class Time(_Strict):
 class Output(_Strict):
     folder: str = Field("sphflume_out", min_length=1)
     vtk: bool = True
+    checkpoint_interval: float = Field(300.0, gt=0, description="wall-clock seconds between checkpoints "
+                                       "(checkpoint.npz: the whole state, for `sphflume resume`)")
 
 
 class Stability(_Strict):
@@ -184,6 +232,15 @@ class FluidBox(_Strict):
         """Depth of the water [m] (for c0 = coef·√(gH))."""
         return self.z[1] - self.z[0]
 
+    def extent(self, case) -> tuple[Pair, Pair]:
+        """Bounding box ((x0, x1), (z0, z1)) [m] of the region."""
+        return self.x, self.z
+
+
+def _bounds(points) -> tuple[Pair, Pair]:
+    xs, zs = [q[0] for q in points], [q[1] for q in points]
+    return (min(xs), max(xs)), (min(zs), max(zs))
+
 
 def _polygon(points: list[Pair]) -> list[Pair]:
     if len(points) < 3:
@@ -193,6 +250,11 @@ def _polygon(points: list[Pair]) -> list[Pair]:
         raise ValueError("polygon has zero area")
     if not all(math.isfinite(c) for p in points for c in p):
         raise ValueError("polygon points must be finite")
+    crossing = shapes.self_intersection(points)
+    if crossing is not None:
+        i, j = crossing
+        raise ValueError(f"polygon crosses itself: edge {i + 1} (points {i + 1}→{(i + 1) % len(points) + 1}) "
+                         f"meets edge {j + 1} (points {j + 1}→{(j + 1) % len(points) + 1})")
     return points
 
 
@@ -212,6 +274,9 @@ class FluidPolygon(_Strict):
     def depth(self, case) -> float:
         zs = [q[1] for q in self.points]
         return max(zs) - min(zs)
+
+    def extent(self, case) -> tuple[Pair, Pair]:
+        return _bounds(self.points)
 
 
 class StillWater(_Strict):
@@ -240,6 +305,9 @@ class StillWater(_Strict):
 
     def depth(self, case) -> float:
         return self.level - case.domain.z[0]
+
+    def extent(self, case) -> tuple[Pair, Pair]:
+        return (self.x or case.domain.x), (case.domain.z[0], self.level)
 
 
 FluidRegion = Annotated[Union[FluidBox, FluidPolygon, StillWater], Field(discriminator="type")]
@@ -284,6 +352,16 @@ class _PolygonSolid(_Strict):
             out.append((I[keep], J[keep], X[keep], Z[keep]))
         return tuple(np.concatenate(c) for c in zip(*out))
 
+    def inside_body(self, x: float, z: float) -> bool:
+        """Whether the point (x, z) [m] lies in the body, off its surface."""
+        px, pz = np.array([x], float), np.array([z], float)
+        return any(shapes.points_in_polygon(px, pz, poly)[0] and shapes.dist_to_polygon_edges(px, pz, poly)[0] > 1e-9
+                   for poly in self.polygons())
+
+    def extent(self) -> tuple[Pair, Pair]:
+        """Bounding box ((x0, x1), (z0, z1)) [m] of the solid."""
+        return _bounds([q for poly in self.polygons() for q in poly])
+
     def area(self) -> float:
         """Area of the cross-section [m²] (its polygons do not overlap)."""
         return sum(abs(shapes.signed_area(p)) for p in self.polygons())
@@ -308,6 +386,13 @@ class Tank(_Strict):
 
     def polygons(self) -> list:
         return []  # its walls are bands outside the box, not polygons
+
+    def extent(self) -> tuple[Pair, Pair]:
+        return self.x, self.z
+
+    def inside_body(self, x: float, z: float) -> bool:
+        """Whether the point (x, z) [m] lies beyond one of the walls."""
+        return bool(self.inside(np.array([x], float), np.array([z], float))[0])
 
     def body_polygons(self, thick: float) -> list[list[Pair]]:
         """Its walls as slabs ``thick`` [m] deep outside the box (the corners covered)."""
@@ -619,7 +704,7 @@ class Gate(_Strict):
 class PressureProbe(_Strict):
     """Pressure at a point [m], by kernel interpolation with Shepard normalisation over the
     fluid particles: p = Σ Vⱼ pⱼ W / Σ Vⱼ W."""
-    name: str = Field(min_length=1)
+    name: Name
     x: float
     z: float
 
@@ -629,7 +714,7 @@ class FaceProbes(_Strict):
     horizontal faces) or z (vertical faces) positions on the face, or ``count`` points spread
     evenly along it, each moved ``offset`` [m] off the face into the fluid. Probe k is named
     ``{name}{k+1}``."""
-    name: str = Field(min_length=1)
+    name: Name
     solid: int = Field(ge=0, description="index into solids")
     face: str = Field(min_length=1)
     x: list[float] | None = None
@@ -652,7 +737,7 @@ class ForceProbe(_Strict):
     (eqs 5-1 … 5-5): a column of sample boxes (``box`` = [across, along] the face [m]) centred
     ``offset`` off the face, along the face between heights ``z``; each box's mean particle
     pressure times its length along the face, acting along the face's inward normal."""
-    name: str = Field(min_length=1)
+    name: Name
     solid: int = Field(ge=0, description="index into solids")
     method: Literal["boundary", "sampling"] = "boundary"
     width: float = Field(1.0, gt=0, description="width b the force acts on [m]")
@@ -680,7 +765,7 @@ class ForceProbe(_Strict):
 class VelocityProfile(_Strict):
     """Mean fluid velocity in ``boxes`` sample boxes stacked over the heights ``z`` at ``x``,
     each ``width`` wide (default 2 dx) (the thesis' VELOCITY option)."""
-    name: str = Field(min_length=1)
+    name: Name
     x: float
     z: Pair
     boxes: int = Field(10, ge=1)
@@ -691,7 +776,7 @@ class VelocityProfile(_Strict):
 class Overtopping(_Strict):
     """Volume of water [m³ per m width] that has crossed the section at ``x`` (net, towards +x)
     since t = 0, and the discharge Q = dV/dt [m³/s per m]."""
-    name: str = Field(min_length=1)
+    name: Name
     x: float
 
 
@@ -701,7 +786,7 @@ class RunupGauge(_Strict):
     along the chain that a fluid particle within ``wet`` [m] of the face reaches without a dry
     gap longer than ``gap`` [m] from the lowest wet point; written as its elevation z (the
     highest wet point of that run) and its x (``measure.runup``)."""
-    name: str = Field(min_length=1)
+    name: Name
     solid: int = Field(ge=0, description="index into solids")
     faces: list[str] = Field(min_length=1, description="face names, seaward first")
     wet: float | None = Field(None, gt=0, description="distance off the face that counts as wet [m]; default 2h "
@@ -712,7 +797,7 @@ class RunupGauge(_Strict):
 class WaveGauge(_Strict):
     """Free-surface elevation at x: the highest z where the kernel-interpolated fluid fraction
     Σ Vⱼ W(r − rⱼ) reaches 0.5."""
-    name: str = Field(min_length=1)
+    name: Name
     x: float
 
 
@@ -732,7 +817,7 @@ class DampingZone(_Strict):
 
 class Case(_Strict):
     """A validated case. ``source`` is the file it came from (for error messages)."""
-    name: str = Field(min_length=1)
+    name: Name
     description: str = ""
     domain: Domain
     fluid: Fluid = Fluid()
@@ -787,6 +872,22 @@ class Case(_Strict):
         for k, pr in enumerate(self.pressure_probes):
             if not (x0 <= pr.x <= x1 and z0 <= pr.z <= z1):
                 raise ValueError(f"pressure_probes[{k}] ({pr.name}): ({pr.x}, {pr.z}) is outside the domain")
+            for j, solid in enumerate(self.solids):
+                # a point in a body has no fluid around it: it would write NaN all run
+                if solid.inside_body(pr.x, pr.z):
+                    raise ValueError(f"pressure_probes[{k}] ({pr.name}): ({pr.x}, {pr.z}) is inside solids[{j}] "
+                                     f"({solid.type}); put it in the water, or use face_probes on a named face")
+        for k, solid in enumerate(self.solids):
+            (sx0, sx1), (sz0, sz1) = solid.extent()
+            if sx1 < x0 or sx0 > x1 or sz1 < z0 or sz0 > z1:
+                raise ValueError(f"solids[{k}] ({solid.type}): it lies wholly outside the domain "
+                                 f"(x = [{sx0:g}, {sx1:g}], z = [{sz0:g}, {sz1:g}] against domain "
+                                 f"x = [{x0:g}, {x1:g}], z = [{z0:g}, {z1:g}])")
+        for k, region in enumerate(self.fluid_regions):
+            (fx0, fx1), (fz0, fz1) = region.extent(self)
+            if not (fx0 < x1 and fx1 > x0 and fz0 < z1 and fz1 > z0):
+                raise ValueError(f"fluid_regions[{k}] ({region.type}): it lies outside the domain, "
+                                 f"so it holds no water (x = [{fx0:g}, {fx1:g}], z = [{fz0:g}, {fz1:g}])")
         for k, fp in enumerate(self.forces):
             if fp.solid >= len(self.solids):
                 raise ValueError(f"forces[{k}] ({fp.name}): solid = {fp.solid}, but there are only "

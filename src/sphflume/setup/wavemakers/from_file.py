@@ -21,8 +21,14 @@ def read_motion(path) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     path = Path(path)
     if not path.is_file():
         raise MotionFileError(f"{path}: no such motion file")
+    try:
+        text_all = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise MotionFileError(f"{path}: not a text file (t, X[, U] rows of numbers)") from None
+    except OSError as err:
+        raise MotionFileError(f"{path}: cannot read: {err.strerror}") from None
     rows = []
-    for n, line in enumerate(path.read_text().splitlines(), 1):
+    for n, line in enumerate(text_all.splitlines(), 1):
         text = line.split("#", 1)[0].strip()
         if not text:
             continue

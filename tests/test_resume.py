@@ -1,0 +1,192 @@
+"""Runs that survive: checkpoint and resume (bit for bit), signals, output folders that are not
+mixed. The case (tests/data/resume_flume.toml) is a small flume with every kind of measurement,
+so every measurement's state and file goes through the checkpoint."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import sphflume
+from sphflume.cli import main
+from sphflume.io.checkpoint import CheckpointError, read_checkpoint
+from sphflume.io.folder import RunFolder, RunFolderError
+
+CASE = Path(__file__).parent / "data" / "resume_flume.toml"
+OUTPUT = (".csv", ".vtu", ".pvd")
+
+
+def same_files(a: Path, b: Path) -> list[str]:
+    """Names of the output files (CSV, frames, collection) of two run folders; asserts that
+    both have the same ones and that each pair is identical byte for byte."""
+    names = sorted(f.name for f in a.iterdir() if f.suffix in OUTPUT)
+    assert names == sorted(f.name for f in b.iterdir() if f.suffix in OUTPUT)
+    for n in names:
+        assert (a / n).read_bytes() == (b / n).read_bytes(), f"{n} differs"
+    return names
+
+
+def same_state(a: Path, b: Path) -> None:
+    """The final checkpoints hold identical arrays: every particle field, in the same order."""
+    A, ma = read_checkpoint(a)
+    B, mb = read_checkpoint(b)
+    assert sorted(A) == sorted(B)
+    for k in A:
+        assert np.array_equal(A[k], B[k]), f"array {k} differs"
+    assert ma["driver"] == mb["driver"] and ma["model"] == mb["model"]
+
+
+@pytest.mark.parametrize("scheme", [{}, {"scheme.integrator": "verlet", "scheme.boundary": "dbc"}],
+                         ids=["symplectic-mdbc", "verlet-dbc"])
+def test_paused_and_resumed_run_equals_an_uninterrupted_one_bit_for_bit(tmp_path, scheme):
+    # paused twice at arbitrary steps (the Verlet chain's Euler count, a frame and the
+    # overtopping record's history all cross a checkpoint), resumed each time
+    case = sphflume.load_case(CASE, {**scheme, "time.end": 0.6})
+    whole = sphflume.Simulation(case, out_dir=tmp_path / "whole", progress=False).run()
+    assert whole.info["status"] == "completed"
+    r = sphflume.Simulation(case, out_dir=tmp_path / "parts", progress=False).run(max_steps=137)
+    assert r.info["status"] == "paused" and r.info["steps"] == 137
+    r = sphflume.Simulation.resume(tmp_path / "parts", progress=False).run(max_steps=301)
+    assert r.info["status"] == "paused" and r.info["steps"] == 438
+    r = sphflume.Simulation.resume(tmp_path / "parts", progress=False).run()
+    assert r.info["status"] == "completed" and r.info["steps"] == whole.info["steps"]
+    assert [s["steps"] for s in r.info["sittings"]] == [137, 301, whole.info["steps"] - 438]
+    names = same_files(tmp_path / "whole", tmp_path / "parts")
+    assert {"gauges.csv", "pressure.csv", "forces.csv", "velocity.csv", "overtopping.csv", "runup.csv",
+            "wavemakers.csv", "particles_0006.vtu"} <= set(names)
+    same_state(tmp_path / "whole", tmp_path / "parts")
+    # the series continue: no gap and no duplicated row
+    t = r.series("gauges").t
+    np.testing.assert_allclose(np.diff(t), 0.02, atol=2e-6)
+
+
+def test_a_finished_run_can_be_extended(tmp_path):
+    case = sphflume.load_case(CASE, {"time.end": 0.2})
+    sphflume.Simulation(case, out_dir=tmp_path / "a", progress=False).run()
+    with pytest.raises(CheckpointError, match="already reached t = 0.2 s"):
+        sphflume.Simulation.resume(tmp_path / "a")
+    r = sphflume.Simulation.resume(tmp_path / "a", end_time=0.3, progress=False).run()
+    assert r.info["status"] == "completed" and r.info["t_end"] == 0.3
+    t = r.series("gauges").t
+    assert t[-1] == pytest.approx(0.3) and np.all(np.diff(t) > 0.019)
+
+
+def _cli(*args, env=None, **kw):
+    return subprocess.Popen([sys.executable, "-m", "sphflume.cli", *map(str, args)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env={**os.environ, **(env or {})}, **kw)
+
+
+def _wait_for(cond, timeout=120.0, proc=None):
+    t0 = time.time()
+    while not cond():
+        if proc is not None and proc.poll() is not None:
+            raise AssertionError(f"the run ended first: {proc.communicate()}")
+        if time.time() - t0 > timeout:
+            raise AssertionError("timed out")
+        time.sleep(0.05)
+
+
+def _checkpoint_t(folder: Path) -> float:
+    try:
+        return read_checkpoint(folder)[1]["driver"]["t"]
+    except Exception:
+        return 0.0
+
+
+@pytest.mark.slow
+def test_kill_9_mid_run_then_resume_equals_an_uninterrupted_run(tmp_path):
+    """kill -9 (no handler can run) after a checkpoint: `sphflume resume` continues from it
+    and ends with the uninterrupted run's files and state, bit for bit (one thread each)."""
+    common = ["--threads", "1", "--end-time", "2.0", "--set", "output.checkpoint_interval=0.3"]
+    ref = _cli("run", CASE, "--out", tmp_path / "ref", *common)
+    proc = _cli("run", CASE, "--out", tmp_path / "killed", *common)
+    _wait_for(lambda: _checkpoint_t(tmp_path / "killed") > 0.4, proc=proc)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    info = json.loads((tmp_path / "killed" / "run.json").read_text())
+    assert info["status"] == "running"  # what kill -9 leaves: the record of the last checkpoint
+    assert ref.wait() == 0, ref.communicate()
+    res = _cli("resume", tmp_path / "killed")
+    out, err = res.communicate()
+    assert res.returncode == 0, err
+    assert "resumed at t = " in out
+    same_files(tmp_path / "ref", tmp_path / "killed")
+    same_state(tmp_path / "ref", tmp_path / "killed")
+
+
+@pytest.mark.slow
+def test_sigterm_during_compilation_ends_cleanly(tmp_path):
+    # an empty Numba cache: the loops compile for tens of seconds after the folder is claimed
+    out = tmp_path / "run"
+    proc = _cli("run", CASE, "--out", out, env={"NUMBA_CACHE_DIR": str(tmp_path / "cache")})
+    _wait_for(lambda: (out / "run.json").is_file(), proc=proc)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGTERM)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 143, stderr
+    assert "Traceback" not in stderr
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "interrupted" and "while setting up (compiling)" in info["diagnosis"]
+    assert info["details"]["signal"] == "SIGTERM"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_signal_while_stepping_checkpoints_and_the_run_resumes(tmp_path, sig, code):
+    out = tmp_path / "run"
+    proc = _cli("run", CASE, "--out", out, "--end-time", "3.0", "--threads", "1")
+    _wait_for(lambda: (out / "gauges.csv").is_file() and (out / "gauges.csv").read_text().count("\n") > 20,
+              proc=proc)
+    proc.send_signal(sig)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == code, stderr
+    assert "Traceback" not in stderr and "sphflume resume" in stderr
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "interrupted" and info["details"]["signal"] == signal.Signals(sig).name
+    text = (out / "gauges.csv").read_text()
+    assert text.endswith("\n") and len({len(row.split(",")) for row in text.splitlines()}) == 1
+    t_stop = info["t_end"]
+    assert _checkpoint_t(out) == t_stop  # checkpointed where it stopped: nothing is lost
+    res = _cli("resume", out)
+    res.communicate()
+    assert res.returncode == 0
+    t = sphflume.read_results(out).series("gauges").t
+    np.testing.assert_allclose(np.diff(t), 0.02, atol=2e-6)
+    assert t[-1] == pytest.approx(3.0)
+
+
+def test_a_used_folder_is_refused_unless_overwritten(tmp_path, capsys):
+    out = tmp_path / "run"
+    args = ["run", str(CASE), "--out", str(out), "--end-time", "0.05"]
+    assert main(args) == 0
+    capsys.readouterr()
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: ") and "holds another run" in err and "--overwrite" in err
+    assert "\n" not in err
+    (out / "gauges.csv").write_text("t,G1\n")  # the old run's file is cleared, not mixed
+    assert main(args + ["--overwrite"]) == 0
+    assert sphflume.read_results(out).series("gauges").t.size == 3
+    # a folder of someone else's files is never cleared
+    other = tmp_path / "mine"
+    other.mkdir()
+    (other / "thesis.docx").write_text("x")
+    assert main(["run", str(CASE), "--out", str(other), "--end-time", "0.05", "--overwrite"]) == 2
+    assert "holds no run" in capsys.readouterr().err and (other / "thesis.docx").exists()
+
+
+def test_two_runs_cannot_share_a_folder(tmp_path):
+    held = RunFolder(tmp_path / "run")
+    held.claim("new")
+    try:
+        with pytest.raises(RunFolderError, match=rf"another run \(pid {os.getpid()}\) is writing"):
+            RunFolder(tmp_path / "run").claim("overwrite")
+    finally:
+        held.release()
+    RunFolder(tmp_path / "run").claim("new")  # released: free again (only the lock file is there)
