@@ -52,15 +52,16 @@ def test_runup_faces_must_exist_and_join():
 
 @pytest.mark.slow
 def test_solitary_wave_runup_on_a_plane_slope_matches_synolakis(tmp_out):
-    """H/d = 0.2 on a 1:2 slope (non-breaking: H/d < 0.818 (cot β)^(−10/9) = 0.378), d = 0.2 m at
-    20 particles over the depth, mDBC free-slip walls (the built-in case solitary_runup):
-    R/d = 2.831 √(cot β) (H/d)^1.25 = 0.536, R = 0.107 m; measured 0.102 m (−4.7 %) on 2 cores.
-    Tolerance 10 % (the issue's): the law is first order in the wave's nonlinearity (Li &
-    Raichlen's second-order term adds +4 % here) and the wet tip is read to about a particle
-    spacing along the slope (the still shoreline reads 7 mm low: its top particle sits half a
-    spacing under the level)."""
-    res = sphflume.Simulation(sphflume.load_case("solitary_runup"), out_dir=tmp_out, write_vtk=False,
-                              progress=False).run()
+    """H/d = 0.2 on a 1:2 slope (non-breaking: H/d < 0.818 (cot β)^(−10/9) = 0.378), d = 0.2 m,
+    mDBC free-slip walls (the built-in case solitary_runup, here at 16 particles over the depth
+    and to 4.4 s, half a second past the top of the runup at 3.85 s, to keep the suite short):
+    R/d = 2.831 √(cot β) (H/d)^1.25 = 0.536, R = 0.107 m; measured 0.1000 m (−6.6 %) on 2
+    cores (the case's own 20 particles: 0.102 m, −4.7 %). Tolerance 10 % (the issue's): the law
+    is first order in the wave's nonlinearity (Li & Raichlen's second-order term adds +4 % here)
+    and the wet tip is read to about a particle spacing along the slope (the still shoreline
+    reads 7 mm low: its top particle sits half a spacing under the level)."""
+    case = sphflume.load_case("solitary_runup", {"resolution.dx": 0.0125, "time.end": 4.4})
+    res = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False).run()
     r = res.series("runup")
     d, H, cot = 0.2, 0.04, 2.0
     R = np.nanmax(r["slope_z"]) - d

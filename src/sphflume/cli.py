@@ -248,9 +248,9 @@ def _report(case_name: str, run_dir) -> int:
     status = run.info["status"]
     if status != "completed":
         why = run.info.get("diagnosis") or status
-        intro = (f"**This run did not complete: {status} ({why}), at t = {run.info.get('t_end', 0):.4g} s of "
+        intro = [f"**This run did not complete: {status} ({why}), at t = {run.info.get('t_end', 0):.4g} s of "
                  f"{run.info.get('end_time', run.info['case']['time']['end']):.4g} s. Quantities after that "
-                 "time are missing or wrong.**\n\n" + intro)
+                 "time are missing or wrong.**"] + list(intro)
         print(f"warning: {run_dir}: the run is {status} ({why})", file=sys.stderr)
     md, page = report.write(folder, exp.TITLE, intro, rows, figs, notes)
     from rich.console import Console

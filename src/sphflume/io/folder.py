@@ -55,9 +55,9 @@ class RunFolder:
     def claim(self, mode: str = "new") -> None:
         """Create (or take) the folder for a run and lock it; ``mode`` new, overwrite or resume."""
         p = self.path
-        if p.exists() and not p.is_dir():
-            raise RunFolderError(p, "is a file, not a folder")
         try:
+            if p.exists() and not p.is_dir():
+                raise RunFolderError(p, "is a file, not a folder")
             p.mkdir(parents=True, exist_ok=True)
         except FileExistsError:
             raise RunFolderError(p, "a part of the path is a file, not a folder") from None
@@ -128,6 +128,8 @@ class RunFolder:
 
 
 def _why(err: OSError) -> str:
+    if err.errno == errno.ENOTDIR:
+        return "a part of the path is a file, not a folder"
     if err.errno == errno.ENAMETOOLONG:
         return "the name is too long"
     if err.errno in (errno.EACCES, errno.EPERM):

@@ -3,6 +3,7 @@ the validated :class:`~sphflume.setup.case.schema.Case`. Every error names the f
 and the reason, in one line (:class:`~sphflume.setup.case.schema.CaseError`)."""
 from __future__ import annotations
 
+import re
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -21,6 +22,10 @@ def builtin_cases() -> dict[str, str]:
             raw = tomllib.loads(entry.read_text())
             out[entry.name[:-5]] = raw.get("description", "")
     return out
+
+
+#: "key[0].sub (label): " at the start of a message.
+_LEADING_KEY = re.compile(r"([a-z_]+(?:\[\d+\])?(?:\.[a-z_0-9]+(?:\[\d+\])?)*)(?: \([^)]*\))?: ")
 
 
 def _format_loc(loc: tuple, raw: dict) -> str:
@@ -58,10 +63,19 @@ def case_from_dict(raw: dict, file: str = "<memory>", overrides: dict | None = N
         if msg.startswith("@"):  # a section's rule about one of its keys (schema._Strict)
             sub, msg = msg[1:].split(": ", 1)
             key = f"{key}.{sub}" if key else sub
+        elif not key:  # a whole-case rule (Case._consistent) names its key first: "gauges[0] (WG1): …"
+            m = _LEADING_KEY.match(msg)
+            if m:
+                key, msg = m.group(1), msg[m.end():]
         if e["type"] == "extra_forbidden":
             msg = "unknown key"
+        elif e["type"] == "missing" and e["loc"] and isinstance(e["loc"][-1], int):
+            msg = f"the list is too short (item {e['loc'][-1]} is missing)"
         elif e["type"] == "missing":
             msg = "required key is missing"
+        elif e["type"].endswith(("_type", "_parsing")) and "input" in e:
+            shown = repr(e["input"])
+            msg = f"{msg} (got {shown if len(shown) <= 40 else shown[:37] + '…'})"
         elif e["type"] == "finite_number":
             msg = f"must be a finite number, got {e.get('input')!r}"
         elif e["type"] in ("literal_error", "union_tag_invalid"):

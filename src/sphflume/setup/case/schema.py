@@ -47,6 +47,18 @@ def _takes_bool(annotation) -> bool:
     return any(_takes_bool(a) for a in getattr(annotation, "__args__", ()))
 
 
+def _expected(annotation) -> str:
+    """What a field's type asks for, in words (for the boolean rule's message)."""
+    text = str(annotation)
+    if "float" in text or "int" in text and "list" not in text:
+        return "a number" + (" or a list of numbers" if ("tuple" in text or "list" in text) else "")
+    if "list" in text:
+        return "a list"
+    if "str" in text:
+        return "text"
+    return "a table"
+
+
 class _Strict(BaseModel):
     """Every section of a case: unknown keys refused, and two rules for every field of every
     section (rather than one check per field): numbers must be finite, and a boolean is not a
@@ -62,7 +74,7 @@ class _Strict(BaseModel):
                 if field is not None and _holds_bool(v) and not _takes_bool(field.annotation):
                     # "@key:" tells the loader which key of this section it is (the error's
                     # location is the section's: a model validator has no field)
-                    raise ValueError(f"@{name}: expected a number or text, got a boolean "
+                    raise ValueError(f"@{name}: expected {_expected(field.annotation)}, got a boolean "
                                      f"({str(v).lower()})")
         return data
 
