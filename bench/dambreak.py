@@ -34,7 +34,7 @@ def main():
         overrides[k] = json.loads(v) if v[:1] in "0123456789-[{tf" else v
     case = sphflume.load_case("dambreak_val2d", overrides)
     out = Path(a.out)
-    sim = sphflume.Simulation(case, out_dir=out, end_time=a.end_time, threads=a.threads,
+    sim = sphflume.Simulation(case, overwrite=True, out_dir=out, end_time=a.end_time, threads=a.threads,
                               write_vtk=False, progress=False)
     front = []
 

@@ -38,7 +38,7 @@ def mean_neighbours(model) -> float:
 
 
 def one_run(case, end_time, threads, measurements, out):
-    sim = sphflume.Simulation(case, out_dir=out, end_time=end_time, threads=threads,
+    sim = sphflume.Simulation(case, overwrite=True, out_dir=out, end_time=end_time, threads=threads,
                               write_vtk=None if measurements else False, progress=False,
                               measurements=measurements)
     info = sim.run().info

@@ -18,7 +18,7 @@ ap.add_argument("--repeats", type=int, default=30)
 ap.add_argument("--case", default="dambreak_val2d")
 a = ap.parse_args()
 case = sphflume.load_case(a.case, {"resolution.dx": a.dp})
-sim = sphflume.Simulation(case, out_dir="/tmp/prof", threads=a.threads, write_vtk=False, progress=False)
+sim = sphflume.Simulation(case, overwrite=True, out_dir="/tmp/prof", threads=a.threads, write_vtk=False, progress=False)
 for _ in range(20):  # compile, and let the column start moving
     sim.model.advance(0.0)
 p, c, prm, r = sim.particles, sim.model.cells, sim.params, sim.model.rates

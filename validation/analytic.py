@@ -28,7 +28,7 @@ def hydrostatic(dx, integrator="symplectic", t_end=1.5, t_avg=0.5):
     case = make_case(domain=dict(x=[0.0, 1.0], z=[0.0, 0.8]), resolution=dict(dx=dx, coef_dx=1.4142136),
                      eos=dict(coef_sound=20.0), scheme=dict(integrator=integrator),
                      time=dict(end=t_end, output_interval=t_end), pressure_probes=probes, gauge_interval=0.02)
-    sim = sphflume.Simulation(case, out_dir="/tmp/val_hs", write_vtk=False, progress=False)
+    sim = sphflume.Simulation(case, overwrite=True, out_dir="/tmp/val_hs", write_vtk=False, progress=False)
     s = []
 
     def probe(sim):
@@ -60,7 +60,7 @@ def stoker_check(dx, d0=0.15, d1=0.045, x0=1.0, t_end=1.0):
                      time=dict(end=t_end, output_interval=t_end),
                      fluid_regions=[dict(type="box", x=[0.0, x0], z=[0.0, d0]), dict(type="box", x=[x0, 3.0], z=[0.0, d1])],
                      solids=[dict(type="tank", x=[0.0, 3.0], z=[0.0, 0.4])])
-    sim = sphflume.Simulation(case, out_dir="/tmp/val_st", write_vtk=False, progress=False)
+    sim = sphflume.Simulation(case, overwrite=True, out_dir="/tmp/val_st", write_vtk=False, progress=False)
     rec = []
 
     def probe(s):
@@ -95,7 +95,7 @@ def ritter_check(dx, d0=0.3, x0=0.3, t_end=0.5):
                      eos=dict(coef_sound=10.0), time=dict(end=t_end, output_interval=t_end),
                      fluid_regions=[dict(type="box", x=[0.0, x0], z=[0.0, d0])],
                      solids=[dict(type="tank", x=[0.0, 2.0], z=[0.0, 0.5])])
-    sim = sphflume.Simulation(case, out_dir="/tmp/val_ri", write_vtk=False, progress=False)
+    sim = sphflume.Simulation(case, overwrite=True, out_dir="/tmp/val_ri", write_vtk=False, progress=False)
     rec = []
     sim.add_callback(lambda s: rec.append((s.t, s.particles.x[s.particles.kind == FLUID].max())), 0.005)
     sim.run()

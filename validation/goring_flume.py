@@ -47,7 +47,7 @@ def main():
                solids=[dict(type="tank", x=[0, L], z=[0, 3 * h], walls=["right", "bottom"])],
                wavemakers=[dict(type="goring_piston", x=0.0, z=[0.0, 2.5 * h], wave_height=H, depth=h, theory=a.theory)],
                gauges=[dict(name=f"g{k}", x=x) for k, x in enumerate(xs)], gauge_interval=0.005)
-    sim = sphflume.Simulation(case_from_dict(raw), out_dir=a.out, write_vtk=False, progress=False)
+    sim = sphflume.Simulation(case_from_dict(raw), overwrite=True, out_dir=a.out, write_vtk=False, progress=False)
     t0 = time.time()
     sim.run()
     _, d = read_gauges(f"{a.out}/gauges.csv")

@@ -32,7 +32,7 @@ def main():
                wavemakers=[dict(type="goring_piston", x=0.0, z=[0.0, 0.5], wave_height=H, depth=h)],
                gauges=[dict(name=f"g{k}", x=float(x)) for k, x in enumerate(xs)], gauge_interval=0.1)
     out = "/tmp/sphflume_goring_profile"
-    sim = sphflume.Simulation(case_from_dict(raw), out_dir=out, write_vtk=False, progress=False)
+    sim = sphflume.Simulation(case_from_dict(raw), overwrite=True, out_dir=out, write_vtk=False, progress=False)
     t0 = time.time()
     sim.run()
     _, d = read_gauges(f"{out}/gauges.csv")

@@ -81,7 +81,7 @@ def main():
                damping=[dict(x=[x_damp, length], strength=10.0)],
                gauges=[dict(name="two_wavelengths", x=x_gauge), dict(name="one_wavelength", x=x_board + L)],
                gauge_interval=T / 100, output=dict(vtk=False))
-    sim = sphflume.Simulation(case_from_dict(raw), out_dir=a.out, write_vtk=False, progress=False)
+    sim = sphflume.Simulation(case_from_dict(raw), overwrite=True, out_dir=a.out, write_vtk=False, progress=False)
     t0 = time.time()
     sim.run()
     _, d = read_gauges(f"{a.out}/gauges.csv")

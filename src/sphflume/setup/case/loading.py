@@ -25,7 +25,7 @@ def builtin_cases() -> dict[str, str]:
 
 
 #: "key[0].sub (label): " at the start of a message.
-_LEADING_KEY = re.compile(r"([a-z_]+(?:\[\d+\])?(?:\.[a-z_0-9]+(?:\[\d+\])?)*)(?: \([^)]*\))?: ")
+_LEADING_KEY = re.compile(r"([a-z_]+(?:\[\d+\])?(?:\.[a-z_0-9]+(?:\[\d+\])?)*)(?: \(([^)]*)\))?: ")
 
 
 def _format_loc(loc: tuple, raw: dict) -> str:
@@ -58,7 +58,7 @@ def case_from_dict(raw: dict, file: str = "<memory>", overrides: dict | None = N
         return Case(**raw, source=str(file))
     except ValidationError as err:
         e = err.errors()[0]
-        key = _format_loc(e["loc"], raw)
+        key, label = _format_loc(e["loc"], raw), ""
         msg = e["msg"].removeprefix("Value error, ")
         if msg.startswith("@"):  # a section's rule about one of its keys (schema._Strict)
             sub, msg = msg[1:].split(": ", 1)
@@ -66,7 +66,7 @@ def case_from_dict(raw: dict, file: str = "<memory>", overrides: dict | None = N
         elif not key:  # a whole-case rule (Case._consistent) names its key first: "gauges[0] (WG1): …"
             m = _LEADING_KEY.match(msg)
             if m:
-                key, msg = m.group(1), msg[m.end():]
+                key, label, msg = m.group(1), m.group(2) or "", msg[m.end():]
         if e["type"] == "extra_forbidden":
             msg = "unknown key"
         elif e["type"] == "missing" and e["loc"] and isinstance(e["loc"][-1], int):
@@ -81,7 +81,7 @@ def case_from_dict(raw: dict, file: str = "<memory>", overrides: dict | None = N
         elif e["type"] in ("literal_error", "union_tag_invalid"):
             msg = f"{msg} (got {e.get('input')!r})"
         more = f" (and {len(err.errors()) - 1} more problem(s))" if len(err.errors()) > 1 else ""
-        raise CaseError(file, key, msg + more) from None
+        raise CaseError(file, key, msg + more, label) from None
     except TypeError as err:  # e.g. a top-level key given as a non-table
         raise CaseError(file, "", str(err)) from None
 

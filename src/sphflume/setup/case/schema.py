@@ -28,9 +28,10 @@ DiffusionName = Literal[tuple(diffusion.MODELS)]  # type: ignore[valid-type]
 class CaseError(Exception):
     """A case that cannot be run: ``file: key: reason``."""
 
-    def __init__(self, file: str, key: str, reason: str):
+    def __init__(self, file: str, key: str, reason: str, label: str = ""):
         self.file, self.key, self.reason = str(file), key, reason
-        super().__init__(f"{self.file}: {key}: {reason}" if key else f"{self.file}: {reason}")
+        named = f"{key} ({label})" if label else key  # the label: the item's name or type
+        super().__init__(f"{self.file}: {named}: {reason}" if key else f"{self.file}: {reason}")
 
 
 def _holds_bool(value) -> bool:
