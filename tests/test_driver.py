@@ -168,3 +168,16 @@ def test_import_graph_flows_one_way():
             assert all(not i.startswith("sphflume.") or i.startswith("sphflume.physics") for i in imps), mod
         if mod.startswith("sphflume.setup"):
             assert not any(i.startswith(("sphflume.measure", "sphflume.io", "sphflume.simulation")) for i in imps), mod
+
+
+def test_a_run_on_one_thread_leaves_the_process_thread_count_alone(tmp_out):
+    # a run with --threads 1 once left every later run in the process (the rest of the test
+    # suite) on one thread: the count is the run's own, set only while it works
+    import numba
+    before = numba.get_num_threads()
+    seen = []
+    sim = sphflume.Simulation(small_case(), out_dir=tmp_out, threads=1, write_vtk=False, progress=False)
+    sim.add_callback(lambda s: seen.append(numba.get_num_threads()), 0.025)
+    res = sim.run()
+    assert seen and set(seen) == {1} and res.info["machine"]["threads"] == 1
+    assert numba.get_num_threads() == before

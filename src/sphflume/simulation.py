@@ -153,11 +153,11 @@ class Simulation:
                  threads: int | None = None, write_vtk: bool | None = None, progress: bool | None = None,
                  measurements: bool = True, overwrite: bool = False, force: bool = False):
         self.case = case
-        if threads is not None:
-            if not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
-                raise ValueError(f"threads must be 1…{numba.config.NUMBA_NUM_THREADS}, got {threads}")
-            numba.set_num_threads(threads)
-        self.threads = numba.get_num_threads()
+        if threads is not None and not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
+            raise ValueError(f"threads must be 1…{numba.config.NUMBA_NUM_THREADS}, got {threads}")
+        # this run's thread count, set only while it works (``_threads``): a run with one thread
+        # must not leave the whole process on one
+        self.threads = threads if threads is not None else numba.get_num_threads()
         self.end_time = float(end_time if end_time is not None else case.time.end)
         if not (math.isfinite(self.end_time) and self.end_time > 0):
             raise ValueError(f"end time must be a finite number of seconds > 0, got {self.end_time}")
@@ -169,7 +169,8 @@ class Simulation:
         self.overwrite = overwrite
         # faces, motion files, board travel, memory: refused here, before any particle is made
         self.estimate = preflight(case, self.end_time, force)
-        self.model = Model(case)
+        with _threads(self.threads):
+            self.model = Model(case)
         self.t = 0.0
         self.steps = 0
         self.landings = 0  # steps shortened to land on an instant
@@ -304,7 +305,7 @@ class Simulation:
         schedules: list[Schedule] = []
         whole = True  # the state is between steps (a checkpoint of it is good)
         error = None
-        with _StopRequests() as stop:
+        with _StopRequests() as stop, _threads(self.threads):
             try:
                 self._t_start, self._steps_start = self.t, self.steps
                 write_json(self.out_dir / "run.json", {"status": "running", "case": self.case.model_dump(mode="json"),
@@ -454,6 +455,21 @@ class Simulation:
                          **{f"sample_{k}": v for k, v in self.sample_s.items()}},
             "particle_steps_per_s": p.n * self.steps / wall_total if wall_total > 0 else None,
         }
+
+
+class _threads:
+    """Numba's thread count set to ``n`` inside the block, the caller's again after it."""
+
+    def __init__(self, n: int):
+        self.n = n
+
+    def __enter__(self):
+        self.before = numba.get_num_threads()
+        numba.set_num_threads(self.n)
+
+    def __exit__(self, *exc):
+        numba.set_num_threads(self.before)
+        return False
 
 
 class _NoBar:
