@@ -190,3 +190,14 @@ def test_two_runs_cannot_share_a_folder(tmp_path):
     finally:
         held.release()
     RunFolder(tmp_path / "run").claim("new")  # released: free again (only the lock file is there)
+
+
+def test_resume_of_a_folder_whose_file_was_cut_is_one_line(tmp_path, capsys):
+    case = sphflume.load_case(CASE, {"time.end": 0.2})
+    sphflume.Simulation(case, out_dir=tmp_path / "run", progress=False).run(max_steps=60)
+    (tmp_path / "run" / "gauges.csv").write_text("t,G1,G2\n")  # rows lost since the checkpoint
+    assert main(["resume", str(tmp_path / "run")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: ") and "\n" not in err
+    assert "gauges.csv" in err and "shorter than at the checkpoint" in err
+    assert json.loads((tmp_path / "run" / "run.json").read_text())["status"] == "failed"

@@ -202,7 +202,7 @@ def _go(sim) -> int:
     """Run a prepared simulation and say how it ended (the exit code says it to a script)."""
     from sphflume.engine.watch import Unstable
     case, p = sim.case, sim.particles
-    again = f"resumed at t = {sim._resume[1]['driver']['t']:.6g} s, " if sim._resume else ""
+    again = f"resumed at t = {sim.resumed_from:.6g} s, " if sim.resumed_from is not None else ""
     print(f"{case.name}: {again}{p.n_fluid} fluid + {p.n_boundary} boundary particles, h = {sim.params.h:.4g} m, "
           f"c0 = {sim.model.c0:.4g} m/s, {case.scheme.integrator}, {sim.threads} thread(s), to t = {sim.end_time} s")
     try:

@@ -208,6 +208,11 @@ class Simulation:
         sim._resume = (arrays, meta)
         return sim
 
+    @property
+    def resumed_from(self) -> float | None:
+        """The time [s] of the checkpoint this run continues from, or None for a new run."""
+        return self._resume[1]["driver"]["t"] if self._resume is not None else None
+
     # the model's state, for callbacks and scripts
     particles = property(lambda s: s.model.particles)
     params = property(lambda s: s.model.params)

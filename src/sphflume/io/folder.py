@@ -112,7 +112,10 @@ class RunFolder:
     def csv(self, name: str, columns: list[str], rebuilt: bool = False) -> CsvLog:
         """The time series ``name``: a new file, or, resuming, the old one cut back to the
         checkpoint — unless ``rebuilt`` (its measurement rewrites it from its own state)."""
-        log = CsvLog(self.path / name, columns, resume_at=None if rebuilt else self.offsets.get(name))
+        try:
+            log = CsvLog(self.path / name, columns, resume_at=None if rebuilt else self.offsets.get(name))
+        except ValueError as err:  # a resumed folder whose file was cut or replaced since
+            raise RunFolderError(self.path / name, str(err)) from None
         self.logs[name] = log
         return log
 

@@ -72,20 +72,19 @@ class CsvLog:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         header = ",".join(["t"] + list(columns)) + "\n"
-        if resume_at is not None and self.path.is_file() and self.path.stat().st_size >= resume_at:
-            self._fh = open(self.path, "r+", newline="")
-            if self._fh.readline() != header:
-                self._fh.close()
-                raise ValueError(f"{self.path}: its columns are not this run's; cannot resume it")
-            self._fh.seek(resume_at)
-            self._fh.truncate()
-        else:
-            if resume_at is not None:
-                raise ValueError(f"{self.path}: missing or shorter than at the checkpoint "
-                                 f"({resume_at} bytes); cannot resume it")
+        if resume_at is None:
             self._fh = open(self.path, "w", newline="")
             self._fh.write(header)
             self._fh.flush()  # a run stopped before its first row still leaves the header
+            return
+        if not (self.path.is_file() and self.path.stat().st_size >= resume_at):
+            raise ValueError(f"missing or shorter than at the checkpoint ({resume_at} bytes); cannot resume it")
+        self._fh = open(self.path, "r+", newline="")
+        if self._fh.readline() != header:
+            self._fh.close()
+            raise ValueError("its columns are not this run's; cannot resume it")
+        self._fh.seek(resume_at)
+        self._fh.truncate()
 
     def row(self, t: float, values, fmt: str = ".6g") -> None:
         self._fh.write(",".join([f"{t:.6f}"] + [format(float(v), fmt) for v in values]) + "\n")

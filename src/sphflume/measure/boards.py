@@ -1,7 +1,6 @@
 """The moving boards' trajectories, as the thesis' figs 6-1 and 6-13 show them."""
 from __future__ import annotations
 
-
 from sphflume.measure.base import Measurement
 
 
