@@ -314,7 +314,8 @@ class Simulation:
             try:
                 self._t_start, self._steps_start = self.t, self.steps
                 write_json(self.out_dir / "run.json", {"status": "running", "case": self.case.model_dump(mode="json"),
-                                                       "started": self._started, "pid": os.getpid()})
+                                                       "started": self._started, "pid": os.getpid(),
+                                                       "resumed_from": self.resumed_from})
                 skip = set() if self.write_vtk else {"frames"}
                 if not self.with_measurements:
                     skip |= {cls.name for cls in measure.TABLE if cls.name != "frames"}
@@ -440,6 +441,7 @@ class Simulation:
             "pressure_probes": [g.model_dump() for g in self.case.pressure_probes],
             "forces": [g.model_dump() for g in self.case.forces],
             "end_time": self.end_time,
+            "resumed_from": self.resumed_from,  # this sitting's start [s], None for a new run
             "t_end": self.t,
             "steps": self.steps,
             "landed_steps": self.landings,
