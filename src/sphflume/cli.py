@@ -195,7 +195,11 @@ def _resume(args) -> int:
     except ValueError as err:
         print(f"error: {args.run_dir}: {err}", file=sys.stderr)
         return 2
-    return _go(sim)
+    rc = _go(sim)
+    from sphflume import experiments
+    if rc == 0 and experiments.get(sim.case.name) is not None:
+        return _report(sim.case.name, args.run_dir)  # a lab case ends with its report, as `validate` does
+    return rc
 
 
 def _go(sim) -> int:
