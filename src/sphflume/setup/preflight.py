@@ -27,6 +27,10 @@ BYTES_PER_PARTICLE = 400
 TRAVEL_SAMPLES = 4001
 
 
+def _layers(case: Case) -> int:
+    return geometry.boundary_layers(case, kernels.get(case.scheme.kernel).SUPPORT)
+
+
 def estimate_particles(case: Case) -> tuple[int, int]:
     """(fluid, boundary) particle counts, estimated from areas and perimeters without building
     the lattice: fluid = the regions' areas / (dx·dz) (still water counted over its whole
@@ -40,7 +44,7 @@ def estimate_particles(case: Case) -> tuple[int, int]:
         w = max(0.0, min(fx1, x1) - max(fx0, x0))
         hgt = max(0.0, min(fz1, z1) - max(fz0, z0))
         fluid += w * hgt / (dx * dz)
-    layers = geometry.boundary_layers(case, kernels.get(case.scheme.kernel).SUPPORT)
+    layers = _layers(case)
     outline = 0.0
     for solid in case.solids:
         (sx0, sx1), (sz0, sz1) = solid.extent()
@@ -81,7 +85,7 @@ def check_board_travel(case: Case, end_time: float) -> None:
     """Every piston and flap stays inside the domain from t = 0 to ``end_time`` [s] (each
     motion file is read here, so a missing or malformed file is reported before the run)."""
     # fluid may follow a board back past the domain edge by its boundary band (engine.watch)
-    band = geometry.boundary_layers(case, kernels.get(case.scheme.kernel).SUPPORT) * case.resolution.dx
+    band = _layers(case) * case.resolution.dx
     x0, x1 = case.domain.x[0] - band, case.domain.x[1]
     for k, spec in enumerate(case.wavemakers):
         key = f"wavemakers[{k}]"

@@ -901,10 +901,6 @@ class Case(_Strict):
             if not (fx0 < x1 and fx1 > x0 and fz0 < z1 and fz1 > z0):
                 raise ValueError(f"fluid_regions[{k}] ({region.type}): it lies outside the domain, "
                                  f"so it holds no water (x = [{fx0:g}, {fx1:g}], z = [{fz0:g}, {fz1:g}])")
-        for k, fp in enumerate(self.forces):
-            if fp.solid >= len(self.solids):
-                raise ValueError(f"forces[{k}] ({fp.name}): solid = {fp.solid}, but there are only "
-                                 f"{len(self.solids)} solids (indices 0…{len(self.solids) - 1})")
         for what, items in (("face_probes", self.face_probes), ("forces", self.forces), ("runup", self.runup)):
             for k, fp in enumerate(items):
                 if fp.solid >= len(self.solids):
