@@ -46,8 +46,25 @@ def test_kernel_gradient_integrates_to_zero_and_first_moment(name):
     gx = (fw * X).sum() * dA
     gz = (fw * Z).sum() * dA
     moment = (fw * X * X).sum() * dA
-    assert abs(gx) < 1e-6 * R and abs(gz) < 1e-6 * R  # relative to the support radius
+    slope0 = k.f(1e-9 * H, H) * 1e-9 * H  # dW/dr at r → 0: non-zero for a cone (quadratic)
+    if abs(slope0) < 1e-6 / H ** 3:
+        assert abs(gx) < 1e-6 * R and abs(gz) < 1e-6 * R  # relative to the support radius
+    else:
+        # the gradient's direction jumps at the cone's tip, which a midpoint grid does not
+        # integrate to better than about one cell's share there, Δ²·|dW/dr(0)| (4e-4 /m here,
+        # against 1e-9 /m for the smooth kernels); the exact moment test below covers it
+        assert abs(gx) < dA * abs(slope0) and abs(gz) < dA * abs(slope0)
     assert abs(moment + 1.0) < 2e-3  # midpoint rule on the kink/edge: O(Δ²) ≈ 1e-3
+
+
+@pytest.mark.parametrize("name", KERNELS)
+def test_kernel_gradient_first_moment_exact(name):
+    # ∫ x ∂W/∂x dΩ = π ∫ f(r) r³ dr = −1 (integration by parts of eq 3-7), by Gauss–Legendre on
+    # the smooth pieces: exact to round-off for the piecewise-polynomial kernels, 1e-9 for the
+    # Gaussian
+    k = kernels.get(name)
+    assert _radial_quadrature(lambda r: math.pi * k.f(r, H) * r ** 3, H, k.SUPPORT, n=200) \
+        == pytest.approx(-1.0, abs=1e-8)
 
 
 @pytest.mark.parametrize("name", KERNELS)

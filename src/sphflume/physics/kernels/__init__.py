@@ -7,14 +7,16 @@ every backend can compile them (``numba.njit`` now, ``numba.cuda.jit(device=True
 - ``f(r, h)``: gradient factor F = (1/r)·dW/dr [1/m⁴], so that ∇ᵢWᵢⱼ = F·(xᵢ − xⱼ);
 - ``SUPPORT``: the support radius in units of h (W = 0 for r ≥ SUPPORT·h).
 
-The thesis' other kernels (quadratic, quintic/Wendland 5, Gaussian) take their place here as
-further modules registered in ``KERNELS``.
+SPHysics 2D's four kernels are all here: Gaussian (its 1), quadratic (2), cubic spline (3) and
+Wendland C2, its "quintic" (5).
 """
-from sphflume.physics.kernels import cubic_spline, wendland_c2
+from sphflume.physics.kernels import cubic_spline, gaussian, quadratic, wendland_c2
 
 KERNELS = {
     "cubic_spline": cubic_spline,
     "wendland_c2": wendland_c2,
+    "quadratic": quadratic,
+    "gaussian": gaussian,
 }
 
 
