@@ -81,3 +81,34 @@ def test_dry_bed_front_never_ahead_of_ritter(tmp_out):
     # and it does run: by t = 0.5 s (t√(g/d0) = 2.9) the front has covered more than half of
     # Ritter's distance (2D SPH and experiments reach 60–80 % of it at this stage)
     assert front[-1] - x0 > 0.5 * (ritter[-1] - x0)
+
+
+@pytest.mark.slow
+def test_repulsive_walls_keep_every_particle_in_the_tank(tmp_out):
+    # Monaghan & Kos walls, no guard: the dry-bed collapse runs along the bed, up the far wall
+    # (t ≈ 0.55 s) and falls back; every fluid particle must stay inside the tank's walls at
+    # every sample (a particle through a wall would show as x ∉ (0, 2) or z < 0), the front
+    # never passes Ritter's (the walls add no push along the bed) and the mass is all there
+    d0, x0, dx = 0.3, 0.3, 0.01
+    case = make_case(domain=dict(x=[0.0, 2.0], z=[0.0, 0.8]),
+                     resolution=dict(dx=dx, coef_dx=1.4142136), eos=dict(coef_sound=10.0),
+                     scheme=dict(boundary="repulsive", no_penetration=False),
+                     time=dict(end=1.2, output_interval=1.2),
+                     fluid_regions=[dict(type="box", x=[0.0, x0], z=[0.0, d0])],
+                     solids=[dict(type="tank", x=[0.0, 2.0], z=[0.0, 0.8])])
+    sim = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False)
+    rec = []
+
+    def probe(s):
+        p = s.particles
+        fl = p.kind == FLUID
+        rec.append((s.t, p.x[fl].min(), p.x[fl].max(), p.z[fl].min()))
+
+    sim.add_callback(probe, 0.005)
+    info = sim.run().info
+    assert info["status"] == "completed"
+    t, xmin, xmax, zmin = np.array(rec).T
+    assert xmin.min() > 0.0 and xmax.max() < 2.0 and zmin.min() > 0.0, (xmin.min(), xmax.max(), zmin.min())
+    early = t < 0.5
+    assert (xmax[early] <= ritter_front(t[early], d0, G, x0) + 0.5 * dx).all()
+    assert sim.particles.n_fluid == 900

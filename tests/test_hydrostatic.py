@@ -85,7 +85,24 @@ OPTIONS = {
     "laminar+molteni": (dict(viscosity="laminar", density_diffusion="molteni"), None, 0.01),
     "laminar_sps+fourtakas": (dict(viscosity="laminar_sps", density_diffusion="fourtakas"), None, 0.01),
     "float32": (dict(precision="float32"), None, 0.01),
+    # SPHysics' other kernels, at the cubic spline's h rule. The quadratic, like the cubic spline,
+    # has no square-lattice equilibrium, and its gradient does not vanish at r = 0, so close
+    # pairs push hardest: the particles rearrange faster (peak 8.5 % of √(g d) in one sample,
+    # typically 5 %), with the pressure as hydrostatic as the others': 10 % for it
+    "quadratic": (dict(kernel="quadratic"), dict(coef_h=0.92), 0.10),
+    "gaussian": (dict(kernel="gaussian"), dict(coef_h=0.92), 0.05),
+    "predictor_corrector": (dict(integrator="predictor_corrector"), None, 0.01),
+    "beeman": (dict(integrator="beeman"), None, 0.01),
+    # the Riemann solver (β = 1.2, laminar viscosity, no δ-SPH: its defaults); the issue's bound
+    # for it is 2 % on the bottom pressure, tighter than this test's 3 %, and is asserted below
+    "riemann": (dict(riemann="parshikov", beta=1.2), None, 0.01),
+    # the density filters every 30 steps, without δ-SPH (a filter is the older cure for the
+    # same noise)
+    "shepard": (dict(density_filter="shepard", density_diffusion="none"), None, 0.01),
+    "mls": (dict(density_filter="mls", density_diffusion="none"), None, 0.01),
 }
+#: options whose bottom pressure the issue bounds at 2 % (issue 13: Riemann and each filter)
+TIGHT = {"riemann", "shepard", "mls"}
 
 
 @pytest.mark.slow
@@ -97,6 +114,7 @@ def test_hydrostatic_every_option(tmp_out, name):
     scheme, h_rule, v_bound = OPTIONS[name]
     depth, dx = 0.5, 0.02
     s, _ = _settle(tmp_out, depth, dx, t_end=1.0, t_avg=0.4, h_rule=h_rule, **scheme)
-    assert abs(s[:, 0].mean() / (RHO * G * depth) - 1) < 0.03, s[:, 0].mean() / (RHO * G * depth)
+    bound = 0.02 if name in TIGHT else 0.03
+    assert abs(s[:, 0].mean() / (RHO * G * depth) - 1) < bound, s[:, 0].mean() / (RHO * G * depth)
     assert s[:, 3].max() < dx / 2
     assert s[:, 2].max() ** 0.5 < v_bound * np.sqrt(G * depth)

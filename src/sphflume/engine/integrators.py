@@ -25,7 +25,7 @@ OPTS = dict(error_model="numpy", nogil=True, cache=True)
 # of f inside a parallel loop, x, vx = f[0], f[2], gave wrong results under Numba 0.68's
 # parfors). E0… are the integrator's own extra fields, which the particle set puts first after
 # the base fields; ``init_state`` checks that the set it is given has them there.
-E0, E1, E2, E3, E4 = (EXTRA0 + k for k in range(5))
+E0, E1, E2, E3, E4, E5, E6, E7, E8, E9, E10 = (EXTRA0 + k for k in range(11))
 
 
 @nb.njit(parallel=True, **OPTS)
@@ -90,6 +90,62 @@ def _symplectic_correct(f, kind, ax, az, drho, dt, rho_floor):
             f[Z, i] += half * vzn
             f[VX, i] = vxn
             f[VZ, i] = vzn
+
+
+@nb.njit(parallel=True, **OPTS)
+def _midpoint_correct(f, kind, ax, az, drho, dt, rho_floor):
+    # predictor–corrector (Monaghan 1989): φⁿ⁺¹ = 2φⁿ⁺½ − φⁿ with φⁿ⁺½ = φⁿ + ½Δt Fⁿ⁺½, i.e.
+    # φⁿ⁺¹ = φⁿ + Δt Fⁿ⁺½; the position moves with the predicted velocity vⁿ⁺½. E0…E4: state at n
+    for i in nb.prange(kind.size):
+        rn = f[E4, i] + dt * drho[i]
+        if kind[i] != FLUID:
+            f[RHO, i] = max(rn, rho_floor)
+        else:
+            f[RHO, i] = rn
+            f[X, i] = f[E0, i] + dt * f[VX, i]
+            f[Z, i] = f[E1, i] + dt * f[VZ, i]
+            f[VX, i] = f[E2, i] + dt * ax[i]
+            f[VZ, i] = f[E3, i] + dt * az[i]
+
+
+@nb.njit(parallel=True, **OPTS)
+def _beeman_predict(f, kind, ax, az, drho, dt, first, rho_floor):
+    # Beeman (1976) predictor. E0…E4: state at n; E5…E7: rates at n − 1; E8…E10: rates at n
+    for i in nb.prange(kind.size):
+        if first:  # no earlier rates: take aⁿ⁻¹ = aⁿ (the first step is then Taylor's)
+            f[E5, i], f[E6, i], f[E7, i] = ax[i], az[i], drho[i]
+        for r in range(5):
+            f[E0 + r, i] = f[r, i]
+        f[E8, i], f[E9, i], f[E10, i] = ax[i], az[i], drho[i]
+        rn = f[RHO, i] + dt * (1.5 * drho[i] - 0.5 * f[E7, i])
+        if kind[i] != FLUID:
+            f[RHO, i] = max(rn, rho_floor)
+        else:
+            f[RHO, i] = rn
+            c = dt * dt / 6.0
+            f[X, i] += dt * f[VX, i] + c * (4.0 * ax[i] - f[E5, i])
+            f[Z, i] += dt * f[VZ, i] + c * (4.0 * az[i] - f[E6, i])
+            f[VX, i] += dt * (1.5 * ax[i] - 0.5 * f[E5, i])
+            f[VZ, i] += dt * (1.5 * az[i] - 0.5 * f[E6, i])
+
+
+@nb.njit(parallel=True, **OPTS)
+def _beeman_correct(f, kind, ax, az, drho, dt, rho_floor):
+    # Beeman corrector with the rates at the predicted state (ax, az, drho = Fⁿ⁺¹):
+    # x = xⁿ + vⁿΔt + (2Fⁿ + Fⁿ⁺¹)Δt²/6, v = vⁿ + (5Fⁿ⁺¹ + 8Fⁿ − Fⁿ⁻¹)Δt/12; then Fⁿ⁻¹ ← Fⁿ
+    k = dt / 12.0
+    for i in nb.prange(kind.size):
+        rn = f[E4, i] + k * (5.0 * drho[i] + 8.0 * f[E10, i] - f[E7, i])
+        if kind[i] != FLUID:
+            f[RHO, i] = max(rn, rho_floor)
+        else:
+            f[RHO, i] = rn
+            c = dt * dt / 6.0
+            f[X, i] = f[E0, i] + dt * f[E2, i] + c * (2.0 * f[E8, i] + ax[i])
+            f[Z, i] = f[E1, i] + dt * f[E3, i] + c * (2.0 * f[E9, i] + az[i])
+            f[VX, i] = f[E2, i] + k * (5.0 * ax[i] + 8.0 * f[E8, i] - f[E5, i])
+            f[VZ, i] = f[E3, i] + k * (5.0 * az[i] + 8.0 * f[E9, i] - f[E6, i])
+        f[E5, i], f[E6, i], f[E7, i] = f[E8, i], f[E9, i], f[E10, i]
 
 
 @nb.njit(parallel=True, **OPTS)
@@ -180,6 +236,77 @@ class Symplectic:
         pass
 
 
+class PredictorCorrector:
+    """Predictor–corrector (Monaghan 1989; SPHysics' default), second order, two force
+    evaluations per step: every field to the half step with the rates at n, rates there, then
+    φⁿ⁺¹ = φⁿ + Δt Fⁿ⁺½ (positions with the half-step velocity)."""
+    extra_fields = ("x0", "z0", "vx0", "vz0", "rho0")
+    evaluations_per_step = 2
+    velocity_fields = ("vx", "vz")
+
+    def init_state(self, p):
+        _check_layout(self, p)
+
+    def step(self, model, t: float, clip=None) -> tuple[float, float]:
+        """Advance from t [s]; returns (the step taken, the CFL step) [s]."""
+        r = model.rates
+        model.evaluate()
+        dt_cfl = model.time_step()
+        dt = clip(dt_cfl) if clip else dt_cfl
+        floor = model.boundary.density_floor
+        p = model.particles
+        _symplectic_predict(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)  # the same half step
+        model.move_boards(t + 0.5 * dt)
+        model.evaluate()
+        _midpoint_correct(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)
+        model.positions_updated(t + dt)
+        return dt, dt_cfl
+
+    def state(self) -> dict:
+        return {}
+
+    def restore(self, state: dict) -> None:
+        pass
+
+
+class Beeman:
+    """Beeman's scheme (Beeman 1976; SPHysics' step_beeman), a predictor–corrector of third
+    order in position and second in velocity that reuses the previous step's rates: two force
+    evaluations per step, a⁻¹ kept per particle."""
+    extra_fields = ("x0", "z0", "vx0", "vz0", "rho0", "ax_prev", "az_prev", "drho_prev",
+                    "ax_now", "az_now", "drho_now")
+    evaluations_per_step = 2
+    velocity_fields = ("vx", "vz")
+
+    def __init__(self):
+        self.count = 0
+
+    def init_state(self, p):
+        _check_layout(self, p)
+
+    def step(self, model, t: float, clip=None) -> tuple[float, float]:
+        """Advance from t [s]; returns (the step taken, the CFL step) [s]."""
+        r = model.rates
+        model.evaluate()
+        dt_cfl = model.time_step()
+        dt = clip(dt_cfl) if clip else dt_cfl
+        floor = model.boundary.density_floor
+        p = model.particles
+        _beeman_predict(p.f, p.kind, r.ax, r.az, r.drho, dt, self.count == 0, floor)
+        self.count += 1
+        model.move_boards(t + dt)
+        model.evaluate()
+        _beeman_correct(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)
+        model.positions_updated(t + dt)
+        return dt, dt_cfl
+
+    def state(self) -> dict:
+        return {"count": self.count}
+
+    def restore(self, state: dict) -> None:
+        self.count = state["count"]
+
+
 def _check_layout(integrator, p) -> None:
     """The compiled updates address the integrator's fields as rows E0, E1, …: the particle set
     must hold them there (it does when they are its first extra fields)."""
@@ -189,8 +316,15 @@ def _check_layout(integrator, p) -> None:
                          f"{EXTRA0}…, the particle set has them at {rows}")
 
 
-def get(scheme) -> Verlet | Symplectic:
+#: The integrators a case's ``scheme.integrator`` may name (thesis §3.3.1: all four of SPHysics').
+INTEGRATORS = {
+    "verlet": lambda scheme: Verlet(scheme.verlet_euler_every),
+    "symplectic": lambda scheme: Symplectic(),
+    "predictor_corrector": lambda scheme: PredictorCorrector(),
+    "beeman": lambda scheme: Beeman(),
+}
+
+
+def get(scheme):
     """The integrator a case's scheme names."""
-    if scheme.integrator == "verlet":
-        return Verlet(scheme.verlet_euler_every)
-    return Symplectic()
+    return INTEGRATORS[scheme.integrator](scheme)

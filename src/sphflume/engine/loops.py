@@ -22,7 +22,7 @@ from functools import lru_cache
 import numba as nb
 import numpy as np
 
-from sphflume.physics import diffusion, eos, equations, interpolation, kernels, mdbc, viscosity
+from sphflume.physics import diffusion, eos, equations, filters, interpolation, kernels, mdbc, riemann, viscosity
 from sphflume.engine.neighbours import REACH as R
 from sphflume.engine.particles import FIXED, FLUID, MOVING
 
@@ -32,8 +32,14 @@ from sphflume.engine.particles import FIXED, FLUID, MOVING
 OPTS = dict(error_model="numpy", nogil=True, fastmath={"arcp", "contract", "reassoc", "nsz"})
 
 #: Constants of a run, computed once (all SI): h, particle mass, ρ0, B, γ, c0, g, α, ν,
-#: η² = 0.01h², δ, Smagorinsky Cs, blending CI, Δ = particle spacing, (support·h)².
-Params = namedtuple("Params", "h mass rho0 b gamma c0 g alpha nu eta2 delta cs_sps ci_sps dp r2max")
+#: η² = 0.01h², δ, Smagorinsky Cs, blending CI, Δ = particle spacing, (support·h)², the Riemann
+#: solver's slope limiter β.
+Params = namedtuple("Params", "h mass rho0 b gamma c0 g alpha nu eta2 delta cs_sps ci_sps dp r2max beta")
+
+#: det of the gradient-correction matrix (1 for a full support) below which a particle's
+#: corrected gradient is not trusted (a free-surface or isolated particle) and taken as zero:
+#: its side of a Riemann problem is then first order.
+GRADIENT_DET_MIN = 0.3
 
 
 @lru_cache(maxsize=None)
@@ -53,6 +59,8 @@ _eos_sound = _jit(eos.sound_speed_at_pressure)
 _mdbc_density = _jit(mdbc.boundary_density)
 _first_order = _jit(interpolation.first_order)
 _mdbc_velocity = _jit(mdbc.wall_velocity)
+_shepard = _jit(filters.shepard)
+_mls = _jit(filters.mls)
 
 
 @nb.njit(**OPTS)
@@ -113,18 +121,22 @@ def pressure_field(prm, rho, p):
 
 
 @lru_cache(maxsize=None)
-def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
+def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_name: str = "none",
+          boundary_in_sums: bool = True):
     """Compile the loops of one scheme. Returns a namespace with ``interact``, ``sps_pass``,
-    ``fraction``, ``interpolate_linear``, ``mdbc_pass`` and the kernel's ``support``."""
+    ``gradient_pass``, ``filter_pass``, ``fraction``, ``interpolate_linear``, ``mdbc_pass`` and
+    the kernel's ``support``. Without ``boundary_in_sums`` (repulsive walls) the fluid's sums
+    skip the boundary particles and those get no rates."""
     kmod = kernels.get(kernel_name)
     vmod = viscosity.get(viscosity_name)
     dmod = diffusion.get(diffusion_name)
+    rmod = riemann.get(riemann_name)
+    flux_pair = _jit(rmod.pair)
+    use_grad = rmod.USES_GRADIENTS
     kf = _jit(kmod.f)
     kw = _jit(kmod.w)
     visc_pair = _jit(vmod.pair)
     diff_pair = _jit(dmod.pair)
-    cont_pair = _jit(equations.continuity_pair)
-    pres_pair = _jit(equations.pressure_pair)
     cv_rate = _jit(equations.courant_viscous_rate)
     use_sps = vmod.USES_SPS
     if use_sps:
@@ -140,15 +152,22 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
     @nb.njit(inline="always", **OPTS)
     def fluid_visit(acc, j, dx, dz, r2, d):
         ax, az, dr, mu = acc
-        prm, vxi, vzi, rhoi, pri, ci, txi, tci, tzi, vx, vz, rho, kind, pr2, cs, vol, txx, txz, tzz = d
+        (prm, vxi, vzi, rhoi, pri, ci, txi, tci, tzi, vx, vz, rho, kind, pr2, cs, vol, txx, txz, tzz,
+         gi, grad) = d
         h = prm.h
         fw = kf(math.sqrt(r2), h)
         ir2 = 1.0 / (r2 + prm.eta2)
-        dvx = vxi - vx[j]
-        dvz = vzi - vz[j]
+        vxj = vx[j]
+        vzj = vz[j]
+        dvx = vxi - vxj
+        dvz = vzi - vzj
         rhoj = rho[j]
         volj = vol[j]
-        px, pz = pres_pair(pri, pr2[j], dx, dz, fw)
+        if use_grad:
+            gj = (grad[0, j], grad[1, j], grad[2, j], grad[3, j], grad[4, j], grad[5, j])
+        else:
+            gj = gi
+        px, pz, drc = flux_pair(prm, dx, dz, r2, fw, rhoi, rhoj, pri, pr2[j], vxi, vzi, vxj, vzj, volj, gi, gj)
         vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rhoj, ci, cs[j])
         if use_sps:
             sx, sz = stress_pair(txi, tci, tzi, txx[j], txz[j], tzz[j], rhoi, rhoj, fw, dx, dz)
@@ -157,13 +176,13 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         m = prm.mass
         ax += m * (px + vxa + sx)
         az += m * (pz + vza + sz)
-        dr += cont_pair(rhoi, volj, dvx, dvz, dx, dz, fw)
+        dr += drc
         if kind[j] == FLUID:
             dr += diff_pair(prm, rhoi, rhoj, dz, r2, ir2, fw, volj)
         mu = max(mu, cv_rate(h, dvx, dvz, dx, dz, ir2))
         return ax, az, dr, mu
 
-    fluid_walk = neighbour_walk(fluid_visit, False)
+    fluid_walk = neighbour_walk(fluid_visit, not boundary_in_sums)
 
     # ---- boundary particle i (DBC; Crespo et al. 2007): continuity with the fluid around it, and
     # the fluid's force on it per unit mass [m/s²], the reaction to the pressure and viscous terms
@@ -174,10 +193,13 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
         prm, vxi, vzi, rhoi, pri, ci, vx, vz, rho, pr2, cs, vol = d
         fw = kf(math.sqrt(r2), prm.h)
         ir2 = 1.0 / (r2 + prm.eta2)
-        dvx = vxi - vx[j]
-        dvz = vzi - vz[j]
-        dr += cont_pair(rhoi, vol[j], dvx, dvz, dx, dz, fw)
-        px, pz = pres_pair(pri, pr2[j], dx, dz, fw)
+        vxj = vx[j]
+        vzj = vz[j]
+        dvx = vxi - vxj
+        dvz = vzi - vzj
+        z6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # the wall's side of a Riemann problem: first order
+        px, pz, drc = flux_pair(prm, dx, dz, r2, fw, rhoi, rho[j], pri, pr2[j], vxi, vzi, vxj, vzj, vol[j], z6, z6)
+        dr += drc
         vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rho[j], ci, cs[j])
         m = prm.mass
         fx += m * (px + vxa)
@@ -187,7 +209,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
     boundary_walk = neighbour_walk(boundary_visit, True)
 
     @nb.njit(parallel=True, **OPTS)
-    def interact(prm, x, z, vx, vz, rho, kind, pr2, cs, vol, txx, txz, tzz, cell_start, keys, ncx,
+    def interact(prm, x, z, vx, vz, rho, kind, pr2, cs, vol, txx, txz, tzz, grad, cell_start, keys, ncx,
                  ax, az, drho):
         """Rates of every particle: dρ/dt [kg/m³/s]; for fluid the acceleration [m/s²], for
         boundary particles the fluid's force on them per unit mass [m/s²] (no gravity).
@@ -203,8 +225,12 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                     ti = (txx[i], txz[i], tzz[i])
                 else:
                     ti = (0.0, 0.0, 0.0)
+                if use_grad:
+                    gi = (grad[0, i], grad[1, i], grad[2, i], grad[3, i], grad[4, i], grad[5, i])
+                else:
+                    gi = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
                 d = (prm, vx[i], vz[i], rho[i], pr2[i], cs[i], ti[0], ti[1], ti[2], vx, vz, rho, kind,
-                     pr2, cs, vol, txx, txz, tzz)
+                     pr2, cs, vol, txx, txz, tzz, gi, grad)
                 a_x, a_z, dr, mu = fluid_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start,
                                               ncx, (0.0, 0.0, 0.0, 0.0), d)
                 a_z -= prm.g
@@ -213,6 +239,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 drho[i] = dr
                 a2max = max(a2max, a_x * a_x + a_z * a_z)
                 dtcv = min(dtcv, prm.h / (cs[i] + mu))
+            elif not boundary_in_sums:
+                drho[i] = ax[i] = az[i] = 0.0
             else:
                 d = (prm, vx[i], vz[i], rho[i], pr2[i], cs[i], vx, vz, rho, pr2, cs, vol)
                 drho[i], ax[i], az[i] = boundary_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind,
@@ -247,6 +275,87 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
                 uxx, uxz, uzx, uzz = gradient_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start,
                                                    ncx, (0.0, 0.0, 0.0, 0.0), (prm, vx[i], vz[i], vx, vz, rho))
                 txx[i], txz[i], tzz[i] = stress(prm, rho[i], uxx, uxz, uzx, uzz)
+
+    gradient_pass = None
+    if use_grad:
+        # ---- corrected gradients of ρ, u, w of a fluid particle (over its fluid neighbours):
+        # ∇φᵢ = Mᵢ⁻¹ Σ Vⱼ (φⱼ − φᵢ) ∇ᵢWᵢⱼ with Mᵢ = Σ Vⱼ (xⱼ − xᵢ) ⊗ ∇ᵢWᵢⱼ (Bonet & Lok 1999),
+        # exact for a linear field; M ≈ I in a full support, so det M measures how full it is
+        @nb.njit(inline="always", **OPTS)
+        def grad_visit(acc, j, dx, dz, r2, d):
+            mxx, mxz, mzz, rx, rz, ux, uz, wx, wz = acc
+            prm, rhoi, vxi, vzi, vx, vz, rho, vol = d
+            fw = kf(math.sqrt(r2), prm.h) * vol[j]
+            drh = (rho[j] - rhoi) * fw
+            du = (vx[j] - vxi) * fw
+            dw = (vz[j] - vzi) * fw
+            return (mxx - fw * dx * dx, mxz - fw * dx * dz, mzz - fw * dz * dz, rx + drh * dx, rz + drh * dz,
+                    ux + du * dx, uz + du * dz, wx + dw * dx, wz + dw * dz)
+
+        grad_walk = neighbour_walk(grad_visit, True)
+
+        @nb.njit(parallel=True, **OPTS)
+        def gradient_pass(prm, x, z, vx, vz, rho, kind, vol, cell_start, keys, ncx, grad):
+            """Corrected gradients (∂ρ/∂x, ∂ρ/∂z, ∂u/∂x, ∂u/∂z, ∂w/∂x, ∂w/∂z) of every fluid
+            particle into grad[0…5] [kg/m⁴, 1/s]; zero for boundary particles and where
+            det M < ``GRADIENT_DET_MIN``."""
+            for i in nb.prange(x.size):
+                for k in range(6):
+                    grad[k, i] = 0.0
+                if kind[i] != FLUID:
+                    continue
+                key = np.int64(keys[i])
+                cz = key // ncx
+                cx = key - cz * ncx
+                z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                mxx, mxz, mzz, rx, rz, ux, uz, wx, wz = grad_walk(
+                    x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx, z9,
+                    (prm, rho[i], vx[i], vz[i], vx, vz, rho, vol))
+                det = mxx * mzz - mxz * mxz
+                if det < GRADIENT_DET_MIN:
+                    continue
+                inv = 1.0 / det  # M symmetric: M⁻¹ = [[mzz, −mxz], [−mxz, mxx]]/det
+                grad[0, i] = (mzz * rx - mxz * rz) * inv
+                grad[1, i] = (mxx * rz - mxz * rx) * inv
+                grad[2, i] = (mzz * ux - mxz * uz) * inv
+                grad[3, i] = (mxx * uz - mxz * ux) * inv
+                grad[4, i] = (mzz * wx - mxz * wz) * inv
+                grad[5, i] = (mxx * wz - mxz * wx) * inv
+
+    # ---- density filters (``physics.filters``): the moments of Shepard's and MLS's sums
+    @nb.njit(inline="always", **OPTS)
+    def filter_visit(acc, j, dx, dz, r2, d):
+        s0, s1, s2, s11, s12, s22, m0, m1, m2 = acc
+        prm, kind, vol, with_boundary = d
+        if kind[j] != FLUID and not with_boundary:
+            return acc
+        w = kw(math.sqrt(r2), prm.h)
+        vw = vol[j] * w
+        mw = prm.mass * w
+        return (s0 + vw, s1 + dx * vw, s2 + dz * vw, s11 + dx * dx * vw, s12 + dx * dz * vw, s22 + dz * dz * vw,
+                m0 + mw, m1 + dx * mw, m2 + dz * mw)
+
+    filter_walk = neighbour_walk(filter_visit, False)
+
+    @nb.njit(parallel=True, **OPTS)
+    def filter_pass(prm, x, z, kind, vol, cell_start, keys, ncx, method, with_boundary, out):
+        """Filtered density [kg/m³] of every fluid particle into ``out`` (method 1: Shepard,
+        2: MLS), summing over the fluid and, if ``with_boundary``, the boundary particles, j = i
+        included; boundary particles keep NaN (the caller leaves their density alone)."""
+        for i in nb.prange(x.size):
+            if kind[i] != FLUID:
+                out[i] = np.nan
+                continue
+            key = np.int64(keys[i])
+            cz = key // ncx
+            cx = key - cz * ncx
+            z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+            s0, s1, s2, s11, s12, s22, m0, m1, m2 = filter_walk(
+                x[i], z[i], cx, cz, -1, prm.r2max, x, z, kind, cell_start, ncx, z9, (prm, kind, vol, with_boundary))
+            if method == 2:
+                out[i] = _mls(s0, s1, s2, s11, s12, s22, m0, m1, m2, prm.h)
+            else:
+                out[i] = _shepard(s0, m0)
 
     # ---- fluid fraction at a point
     @nb.njit(inline="always", **OPTS)
@@ -357,6 +466,9 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str):
     loops.fraction = fraction
     loops.pressure_field = pressure_field
     loops.sps_pass = sps_pass
+    loops.gradient_pass = gradient_pass
+    loops.filter_pass = filter_pass
+    loops.uses_gradients = use_grad
     loops.mdbc_pass = mdbc_pass
     loops.interpolate_linear = interpolate_linear
     loops.uses_sps = use_sps

@@ -23,9 +23,9 @@ from sphflume.engine import boundaries, integrators, loops
 from sphflume.engine.guard import Guard
 from sphflume.engine.damping import DampingZones
 from sphflume.engine.neighbours import CellList, Grid, gather
-from sphflume.engine.particles import ParticleSet
+from sphflume.engine.particles import FLUID, ParticleSet
 from sphflume.engine.watch import Watch
-from sphflume.physics import eos, timestep
+from sphflume.physics import eos, filters, timestep
 from sphflume.physics.mdbc import WET_MIN
 from sphflume.setup import geometry, walls, wavemakers
 from sphflume.setup.case import Case, CaseError
@@ -62,14 +62,15 @@ class Model:
     def __init__(self, case: Case):
         self.case = case
         sch, fl, res = case.scheme, case.fluid, case.resolution
-        self.loops = loops.build(sch.kernel, sch.viscosity, sch.density_diffusion)
+        self.boundary = boundaries.get(sch)
+        self.loops = loops.build(sch.kernel, sch.viscosity, sch.density_diffusion, sch.riemann,
+                                 self.boundary.in_sums)
         self.c0 = speed_of_sound(case)
         b = eos.tait_b(fl.rho0, self.c0, fl.gamma)
         built = geometry.build_particles(case, self.loops.support, b)
         self.layers = built["layers"]
         dtype = np.float32 if sch.precision == "float32" else np.float64
         self.integrator = integrators.get(sch)
-        self.boundary = boundaries.get(sch)
         self.particles = ParticleSet(built["x"], built["z"], built["vx"], built["vz"], built["rho"],
                                      built["kind"], built["body"], built["solid"], dtype,
                                      self.integrator.extra_fields + self.boundary.extra_fields)
@@ -92,7 +93,7 @@ class Model:
             c0=self.c0, g=fl.gravity, alpha=sch.alpha_value, nu=fl.nu, eta2=0.01 * h * h,
             delta=sch.delta_value if sch.density_diffusion != "none" else 0.0,
             cs_sps=sch.smagorinsky, ci_sps=sch.blending, dp=min(res.dx, res.spacing_z),
-            r2max=(self.loops.support * h) ** 2)
+            r2max=(self.loops.support * h) ** 2, beta=sch.beta_value)
         self.boundary.setup(self, built)
         self.guard = Guard(walls.obstacles(case, self.layers), min(res.dx, res.spacing_z)) \
             if sch.no_penetration else None
@@ -109,6 +110,8 @@ class Model:
         self._p = np.zeros(n, dtype)    # pressure [Pa], on demand
         m = n if self.loops.uses_sps else 1
         self.tau = [np.zeros(m, dtype) for _ in range(3)]
+        # corrected gradients of ρ, u, w (Riemann solver's reconstruction), recomputed every evaluation
+        self.grad = np.zeros((6, n if self.loops.uses_gradients else 1), dtype)
         self.keys_sorted = np.empty(n, np.uint32)
         self.dt_cfl0 = sch.cfl * h / self.c0
         st = case.stability
@@ -119,6 +122,9 @@ class Model:
         self.watch = Watch(x0 - band, x1 + band, z0 - band, z1 + band, st.rho_min * fl.rho0, st.rho_max * fl.rho0,
                            st.dt_min if st.dt_min is not None else 1e-3 * self.dt_cfl0, rho0=fl.rho0,
                            fluid_density_only=self.boundary.fluid_density_only)
+        self.filter_method = filters.FILTERS[sch.density_filter]
+        self.filter_steps = 0   # steps since the run began, for the filter's every-N rule
+        self._rho_filtered = np.zeros(n if self.filter_method else 1, dtype)
         self.evaluations = 0
         self.sorts = 0          # cell sorts so far (evaluations and refreshes)
         self.refreshes = 0      # refreshes that did work (a fresh state is not refreshed again)
@@ -151,9 +157,13 @@ class Model:
         if self.loops.uses_sps:
             self.loops.sps_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys,
                                 c.grid.ncx, txx, txz, tzz)
+        if self.loops.uses_gradients:
+            self.loops.gradient_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.vol, c.cell_start, keys,
+                                     c.grid.ncx, self.grad)
         r.a2max, r.dt_cv = self.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.pr2,
-                                               self.cs, self.vol, txx, txz, tzz, c.cell_start, keys,
-                                               c.grid.ncx, r.ax, r.az, r.drho)
+                                               self.cs, self.vol, txx, txz, tzz, self.grad, c.cell_start,
+                                               keys, c.grid.ncx, r.ax, r.az, r.drho)
+        r.a2max = max(r.a2max, self.boundary.after_interact(self))
         self.evaluations += 1
         return r
 
@@ -208,12 +218,9 @@ class Model:
         return out
 
     def solid_force(self, solid: int) -> tuple[float, float]:
-        """(Fx, Fz) [N/m] of the fluid on ``case.solids[solid]`` at the last force evaluation:
-        the sum over its boundary particles of the reaction to the terms they exert (``loops``)."""
-        p, r = self.particles, self.rates
-        mine = p.solid == solid  # −1 for every particle that is not a fixed solid's
-        m = self.params.mass
-        return float(m * r.ax[mine].sum()), float(m * r.az[mine].sum())
+        """(Fx, Fz) [N/m] of the fluid on ``case.solids[solid]`` at the last force evaluation
+        (the boundary treatment's rule: its particles' reactions, or its walls')."""
+        return self.boundary.solid_force(self, solid)
 
     # ------------------------------------------------------------------ motion
 
@@ -254,7 +261,23 @@ class Model:
         if self.damping:
             self.damping(self.particles, dt)
         self.moved()
+        if self.filter_method:
+            self.filter_steps += 1
+            if self.filter_steps % self.case.scheme.filter_every == 0:
+                self.filter_density()
         return dt, dt_cfl
+
+    def filter_density(self) -> None:
+        """Replace every fluid particle's density by its Shepard or MLS estimate (thesis §3.3.3;
+        ``physics.filters``), summing over the boundary particles too where the treatment's
+        walls carry a density of the fluid's (DBC, mDBC)."""
+        self.refresh()
+        p, c, out = self.particles, self.cells, self._rho_filtered
+        self.loops.filter_pass(self.params, p.x, p.z, p.kind, self.vol, c.cell_start, self.keys_sorted,
+                               c.grid.ncx, self.filter_method, self.boundary.filter_with_boundary, out)
+        fl = p.kind == FLUID
+        p.rho[fl] = out[fl]
+        self.moved()
 
     def check(self, t: float, step: int, dt: float) -> None:
         """Raise ``watch.Unstable`` if the state or the step is unhealthy."""
@@ -280,6 +303,7 @@ class Model:
         which fixes the order of every sum)."""
         r, g = self.rates, self.guard
         scalars = {"a2max": r.a2max, "dt_cv": r.dt_cv, "evaluations": self.evaluations, "sorts": self.sorts,
+                   "filter_steps": self.filter_steps,
                    "refreshes": self.refreshes, "fresh": self._fresh, "p_fresh": self._p_fresh,
                    "integrator": self.integrator.state(),
                    "guard": {"corrections": g.corrections, "deepest": g.deepest} if g else None,
@@ -300,6 +324,7 @@ class Model:
         r = self.rates
         r.a2max, r.dt_cv = scalars["a2max"], scalars["dt_cv"]
         self.evaluations, self.sorts, self.refreshes = scalars["evaluations"], scalars["sorts"], scalars["refreshes"]
+        self.filter_steps = scalars.get("filter_steps", 0)
         self._fresh, self._p_fresh = scalars["fresh"], scalars["p_fresh"]
         self.integrator.restore(scalars["integrator"])
         if self.guard is not None and scalars["guard"] is not None:

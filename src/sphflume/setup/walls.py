@@ -21,8 +21,9 @@ EPS = 1e-6  # [m] probe distance off a surface for the buried test
 
 
 def _exposed_pieces(segs, buried, step):
-    """Split segments (a, b, n, owner) into their exposed pieces, sampling each every ``step``
-    [m]: a piece is kept where a point just off it on the normal's side lies in no solid."""
+    """Split segments (a, b, n, owner) into their exposed pieces (a, b, owner, n), sampling each
+    every ``step`` [m]: a piece is kept where a point just off it on the normal's side (the
+    fluid's) lies in no solid."""
     out = []
     for (ax_, az_), (bx_, bz_), (nx, nz), owner in segs:
         L = float(np.hypot(bx_ - ax_, bz_ - az_))
@@ -33,7 +34,7 @@ def _exposed_pieces(segs, buried, step):
         edges = np.flatnonzero(np.diff(np.concatenate([[False], ok, [False]]).astype(np.int8)))
         for i, j in zip(edges[::2], edges[1::2] - 1):  # runs of exposed samples [i, j]
             if j > i:
-                out.append(((px[i], pz[i]), (px[j], pz[j]), owner))
+                out.append(((px[i], pz[i]), (px[j], pz[j]), owner, (nx, nz)))
     return out
 
 
@@ -44,7 +45,7 @@ def _nearest_exposed(x, z, pieces):
     wx = np.full(x.shape, np.nan)
     wz = np.full(x.shape, np.nan)
     own = np.full(x.shape, -1, np.int64)
-    for (ax_, az_), (bx_, bz_), owner in pieces:
+    for (ax_, az_), (bx_, bz_), owner, _ in pieces:
         ex, ez = bx_ - ax_, bz_ - az_
         L2 = ex * ex + ez * ez
         t = np.clip(((x - ax_) * ex + (z - az_) * ez) / L2, 0.0, 1.0)
@@ -120,7 +121,8 @@ def obstacles(case, layers: int) -> dict:
     as flat arrays [m]: the fixed solids' polygons (``poly_x``, ``poly_z``, ``poly_start``;
     a tank's walls as boxes ``layers`` + 2 spacings thick) with their bounding boxes
     (``poly_box``: x0, x1, z0, z1 per polygon), the exposed surface pieces a particle found inside is
-    put back in front of (``piece``: ax, az, bx, bz per piece), and, per moving body
+    put back in front of (``piece``: ax, az, bx, bz, nx, nz per piece, n the unit normal towards
+    the fluid; ``piece_owner``: the solid each belongs to), and, per moving body
     (boards, then gates), its box in its reference frame (``body_box``) and its exposed pieces
     there (``body_piece`` with ``body_of_piece``)."""
     d = max(case.resolution.dx, case.resolution.spacing_z)
@@ -133,11 +135,13 @@ def obstacles(case, layers: int) -> dict:
     groups = _surface_groups(case)
     step = _step(case)
 
-    def flat(pieces):
-        return np.array([[a[0], a[1], b[0], b[1]] for a, b, _ in pieces], float).reshape(-1, 4)
+    def flat(pieces):  # rows ax, az, bx, bz, nx, nz (n: the unit normal towards the fluid)
+        return np.array([[a[0], a[1], b[0], b[1], n[0], n[1]] for a, b, _, n in pieces], float).reshape(-1, 6)
 
     segs, bur = groups[0]
-    piece = flat(_exposed_pieces(segs, bur, step))
+    fixed_pieces = _exposed_pieces(segs, bur, step)
+    piece = flat(fixed_pieces)
+    piece_owner = np.array([owner for _, _, owner, _ in fixed_pieces], np.int64)
     body_box, body_piece, body_of = [], [], []
     for k, (segs, bur) in enumerate(groups[1:]):
         if k < len(case.wavemakers):
@@ -152,5 +156,6 @@ def obstacles(case, layers: int) -> dict:
     return {"poly_x": np.ascontiguousarray(allp[:, 0]), "poly_z": np.ascontiguousarray(allp[:, 1]),
             "poly_start": starts.astype(np.int64), "poly_box": poly_box, "piece": piece,
             "body_box": np.array(body_box, float).reshape(-1, 4),
-            "body_piece": np.concatenate(body_piece) if body_piece else np.zeros((0, 4)),
+            "piece_owner": piece_owner,
+            "body_piece": np.concatenate(body_piece) if body_piece else np.zeros((0, 6)),
             "body_of_piece": np.concatenate(body_of) if body_of else np.zeros(0, np.int64)}

@@ -11,7 +11,15 @@ A treatment is the only place that knows how its walls work. The model asks it:
   it [kg/m³] (−∞: no clamp);
 - ``fluid_density_only``: the stability watch's density band applies to the fluid alone;
 - ``pressure_over_boundary``: interpolated pressures (probes) may sum over boundary particles,
-  whose pressure is then the fluid's own field continued through the wall.
+  whose pressure is then the fluid's own field continued through the wall;
+- ``filter_with_boundary``: the density filters (Shepard, MLS) sum over the boundary particles
+  too (their density is part of the SPH sums: DBC, mDBC);
+- ``in_sums``: boundary particles take part in the fluid's SPH sums (DBC, mDBC; not repulsive
+  walls, which act by a force of their own);
+- ``after_interact(model)``: after the pair loop, add the treatment's own forces to the rates;
+  returns the largest fluid |a|² [m²/s⁴] after that (0: unchanged);
+- ``solid_force(model, k)``: the fluid's force on fixed solid k [N/m] (default: the reactions
+  of its boundary particles in the pair loop).
 
 A new treatment is one module with a subclass of :class:`BoundaryTreatment` and a
 ``@register("name")`` line; a case names it in ``scheme.boundary``.
@@ -39,9 +47,23 @@ class BoundaryTreatment:
     density_floor = -math.inf
     fluid_density_only = False
     pressure_over_boundary = False
+    filter_with_boundary = True
+    in_sums = True
 
     def __init__(self, scheme):
         self.scheme = scheme
+
+    def after_interact(self, model) -> float:
+        """Add this treatment's own forces to ``model.rates`` (default: none)."""
+        return 0.0
+
+    def solid_force(self, model, solid: int) -> tuple[float, float]:
+        """(Fx, Fz) [N/m] of the fluid on ``case.solids[solid]`` at the last evaluation: the
+        sum over its boundary particles of the reaction to the terms they exert (``loops``)."""
+        p, r = model.particles, model.rates
+        mine = p.solid == solid  # −1 for every particle that is not a fixed solid's
+        m = model.params.mass
+        return float(m * r.ax[mine].sum()), float(m * r.az[mine].sum())
 
     def setup(self, model, built: dict) -> None:
         """Fill this treatment's particle rows from the geometry's output ``built``."""
@@ -62,4 +84,4 @@ def names() -> tuple[str, ...]:
     return tuple(TREATMENTS)
 
 
-from sphflume.engine.boundaries import dbc, mdbc  # noqa: E402,F401  (register the built-in ones)
+from sphflume.engine.boundaries import dbc, mdbc, repulsive  # noqa: E402,F401  (register the built-in ones)

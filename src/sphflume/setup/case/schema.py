@@ -15,7 +15,7 @@ import numpy as np
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
-from sphflume.physics import diffusion, kernels, viscosity
+from sphflume.physics import diffusion, kernels, riemann, viscosity
 from sphflume.setup import shapes
 from sphflume.setup.shapes import Face, box, counter_clockwise, edge_face, outward
 
@@ -23,6 +23,7 @@ Pair = tuple[float, float]
 KernelName = Literal[tuple(kernels.KERNELS)]  # type: ignore[valid-type]
 ViscosityName = Literal[tuple(viscosity.MODELS)]  # type: ignore[valid-type]
 DiffusionName = Literal[tuple(diffusion.MODELS)]  # type: ignore[valid-type]
+RiemannName = Literal[tuple(riemann.MODELS)]  # type: ignore[valid-type]
 
 
 class CaseError(Exception):
@@ -164,12 +165,25 @@ class EquationOfState(_Strict):
 class Scheme(_Strict):
     """The SPH scheme as a composition of named options."""
     kernel: KernelName = "wendland_c2"
-    integrator: Literal["verlet", "symplectic"] = "symplectic"
+    integrator: Literal["verlet", "symplectic", "predictor_corrector", "beeman"] = Field(
+        "symplectic", description="time integration (thesis §3.3.1; engine.integrators.INTEGRATORS)")
     verlet_euler_every: int = Field(40, ge=1, description="Verlet: one Euler step every N (eqs 3-19…3-22)")
-    viscosity: ViscosityName = "artificial"
+    viscosity: ViscosityName = Field(
+        "artificial", description="viscosity model; default 'artificial', or 'laminar' with a Riemann solver")
     alpha: float | None = Field(None, ge=0, le=1, description="artificial viscosity α (eq 3-29); default 0.01")
-    density_diffusion: DiffusionName = "fourtakas"
+    density_diffusion: DiffusionName = Field(
+        "fourtakas", description="δ-SPH density diffusion; default 'fourtakas', or 'none' with a Riemann solver "
+        "(whose own dissipation diffuses density)")
     delta: float | None = Field(None, ge=0, le=1, description="δ-SPH coefficient; default 0.1")
+    riemann: RiemannName = Field("none", description="pressure and continuity pair terms (thesis §3.3.8): "
+                                 "'none' (eqs 3-12, 3-13) or 'parshikov' (non-conservative Riemann solver, "
+                                 "SPHysics' iRiemannSolver = 2)")
+    beta: float | None = Field(None, ge=1, le=2, description="Riemann solver's slope limiter β (1: minmod, "
+                               "most diffusive … 2: superbee); default 1.2 (thesis tables 5-2, 5-3)")
+    density_filter: Literal["none", "shepard", "mls"] = Field(
+        "none", description="density filter every filter_every steps (thesis §3.3.3): Shepard (zeroth "
+        "order) or MLS (first order, Colagrossi & Landrini 2003)")
+    filter_every: int = Field(30, ge=1, description="steps between two density filter passes")
     smagorinsky: float = Field(0.12, gt=0, description="SPS Smagorinsky constant Cs")
     blending: float = Field(0.0066, ge=0, description="SPS blending constant CI")
     cfl: float = Field(0.2, gt=0, le=1, description="CFL number ζ (eq 3-23)")
@@ -190,8 +204,25 @@ class Scheme(_Strict):
             raise ValueError(f"unknown boundary treatment '{v}' (known: {', '.join(boundaries.names())})")
         return v
 
+    @model_validator(mode="before")
+    @classmethod
+    def _riemann_defaults(cls, data):
+        # with a Riemann solver the defaults of the two dissipation options change (its own
+        # dissipation replaces them); an explicit choice is kept and checked below
+        if isinstance(data, dict) and data.get("riemann", "none") != "none":
+            data = dict(data)
+            data.setdefault("viscosity", "laminar")
+            data.setdefault("density_diffusion", "none")
+        return data
+
     @model_validator(mode="after")
     def _options_belong(self):
+        riemann = self.riemann != "none"
+        if riemann and self.viscosity == "artificial":
+            raise ValueError("a Riemann solver has its own dissipation: use viscosity = 'laminar' or "
+                             "'laminar_sps' with it, not 'artificial' (SPHysics refuses the pair too)")
+        if self.beta is not None and not riemann:
+            raise ValueError("beta is the Riemann solver's slope limiter: it needs riemann = 'parshikov'")
         if self.alpha is not None and self.viscosity != "artificial":
             raise ValueError(f"alpha applies to viscosity = 'artificial' only, not '{self.viscosity}'")
         if self.delta is not None and self.density_diffusion == "none":
@@ -201,6 +232,10 @@ class Scheme(_Strict):
     @property
     def alpha_value(self) -> float:
         return 0.01 if self.alpha is None else self.alpha
+
+    @property
+    def beta_value(self) -> float:
+        return 1.2 if self.beta is None else self.beta
 
     @property
     def delta_value(self) -> float:

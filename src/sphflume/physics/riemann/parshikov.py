@@ -1,0 +1,75 @@
+"""Non-conservative SPH with a Riemann solver between particles (Parshikov et al. 1999;
+Parshikov & Medin 2002; Gómez-Gesteira et al. 2012; thesis §3.3.8), SPHysics' iRiemannSolver = 2.
+
+Along the line from i to j (unit vector e = (xⱼ − xᵢ)/r) the two particles are the left and right
+states of a 1D Riemann problem at their midpoint. Its states are reconstructed there (MUSCL)
+from each particle's gradients, limited by the β-minmod limiter (1 ≤ β ≤ 2: 1 is minmod, the
+most diffusive; 2 is superbee), so that smooth flow is second order and a jump first order:
+
+    φ_L = φᵢ + ½ B(∇φᵢ·(xⱼ − xᵢ), φⱼ − φᵢ),   φ_R = φⱼ − ½ B(∇φⱼ·(xⱼ − xᵢ), φⱼ − φᵢ)
+
+for ρ and the normal velocity U = v·e; p and c follow from ρ by the Tait EoS (eq 3-31). The
+star state is the acoustic (linearised) solution, exact to O(Δρ/ρ)² for a weakly compressible
+liquid, with impedances Z = ρc:
+
+    p* = (Z_L p_R + Z_R p_L + Z_L Z_R (U_L − U_R)) / (Z_L + Z_R)
+    U* = (Z_L U_L + Z_R U_R + p_L − p_R) / (Z_L + Z_R)
+
+and the equations are dvᵢ/dt = −(2/ρᵢ) Σⱼ Vⱼ p* ∇ᵢWᵢⱼ,  dρᵢ/dt = 2ρᵢ Σⱼ Vⱼ (vᵢ − v*)·∇ᵢWᵢⱼ.
+The (U_L − U_R) and (p_L − p_R) terms are the solver's own viscosity and density diffusion:
+no artificial viscosity is used with it (SPHysics refuses the pair).
+"""
+import math
+
+from sphflume.physics.eos import pressure, sound_speed_at_pressure
+
+USES_GRADIENTS = True
+
+
+def limited(a, b, beta):
+    """β-minmod limiter of a slope a against the pair difference b (Toro 2009 §14.3): 0 when
+    they differ in sign, else sign(a)·max(min(β|a|, |b|), min(|a|, β|b|))."""
+    if a * b <= 0.0:
+        return 0.0
+    aa, bb = abs(a), abs(b)
+    m = max(min(beta * aa, bb), min(aa, beta * bb))
+    return m if a > 0.0 else -m
+
+
+def star_state(rho_l, u_l, rho_r, u_r, rho0, b, gamma, c0):
+    """(p* [Pa], U* [m/s]) of the acoustic Riemann problem between the left and right states
+    (density [kg/m³], normal velocity [m/s]); Tait EoS for p and c."""
+    p_l = pressure(rho_l, rho0, b, gamma)
+    p_r = pressure(rho_r, rho0, b, gamma)
+    z_l = rho_l * sound_speed_at_pressure(p_l, rho_l, rho0, c0, b)
+    z_r = rho_r * sound_speed_at_pressure(p_r, rho_r, rho0, c0, b)
+    inv = 1.0 / (z_l + z_r)
+    p_star = (z_l * p_r + z_r * p_l + z_l * z_r * (u_l - u_r)) * inv
+    u_star = (z_l * u_l + z_r * u_r + p_l - p_r) * inv
+    return p_star, u_star
+
+
+def pair(prm, dx, dz, r2, fw, rho_i, rho_j, pr2_i, pr2_j, vx_i, vz_i, vx_j, vz_j, vol_j, g_i, g_j):
+    """(aₓ, a_z) of i per unit mⱼ [m/s²/kg] and j's share of dρᵢ/dt [kg/m³/s]."""
+    r = math.sqrt(r2)
+    ex = -dx / r
+    ez = -dz / r
+    u_i = vx_i * ex + vz_i * ez
+    u_j = vx_j * ex + vz_j * ez
+    beta = prm.beta
+    # increments over xⱼ − xᵢ = (−dx, −dz) that each particle's gradient predicts
+    drho_i = -(g_i[0] * dx + g_i[1] * dz)
+    drho_j = -(g_j[0] * dx + g_j[1] * dz)
+    du_i = -(ex * (g_i[2] * dx + g_i[3] * dz) + ez * (g_i[4] * dx + g_i[5] * dz))
+    du_j = -(ex * (g_j[2] * dx + g_j[3] * dz) + ez * (g_j[4] * dx + g_j[5] * dz))
+    jump_rho = rho_j - rho_i
+    jump_u = u_j - u_i
+    rho_l = rho_i + 0.5 * limited(drho_i, jump_rho, beta)
+    rho_r = rho_j - 0.5 * limited(drho_j, jump_rho, beta)
+    u_l = u_i + 0.5 * limited(du_i, jump_u, beta)
+    u_r = u_j - 0.5 * limited(du_j, jump_u, beta)
+    p_star, u_star = star_state(rho_l, u_l, rho_r, u_r, prm.rho0, prm.b, prm.gamma, prm.c0)
+    s = -2.0 * p_star / (rho_i * rho_j) * fw
+    # (vᵢ − v*)·∇ᵢW: ∇ᵢW = fw (dx, dz) = −fw r e, so only the normal components count
+    dr = -2.0 * rho_i * vol_j * (u_i - u_star) * fw * r
+    return s * dx, s * dz, dr
