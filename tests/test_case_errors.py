@@ -123,3 +123,21 @@ def test_missing_file_and_unknown_builtin(capsys):
 def test_bad_override(capsys):
     assert main(["check", "dambreak", "--set", "resolution.dx=-1"]) == 2
     assert "resolution.dx" in capsys.readouterr().err
+
+
+def test_every_scheme_choice_is_documented_and_the_page_is_current():
+    # each value the schema accepts for a choice key is in the options table (so a new option
+    # cannot ship undocumented), and docs/options.md is that table as generated
+    import typing
+    from pathlib import Path
+    from sphflume.engine import boundaries
+    from sphflume.setup.case.options import CHOICE_KEYS, OPTIONS, markdown
+    from sphflume.setup.case.schema import Scheme
+    listed = {(o.key, o.value) for o in OPTIONS}
+    for key in CHOICE_KEYS:
+        ann = Scheme.model_fields[key].annotation
+        values = boundaries.names() if key == "boundary" else typing.get_args(ann)
+        missing = [v for v in values if (key, v) not in listed]
+        assert not missing, (key, missing)
+    page = Path(__file__).resolve().parents[1] / "docs" / "options.md"
+    assert page.read_text() == markdown(), "docs/options.md is stale: regenerate it from options.markdown()"

@@ -53,10 +53,31 @@ def hydrostatic(dx, integrator="symplectic", t_end=1.5, t_avg=0.5):
                 gradient_over_rho_g=float(-s[:, 1].mean() / (1000 * G)), wall_s=round(time.time() - t0, 1))
 
 
-def stoker_check(dx, d0=0.15, d1=0.045, x0=1.0, t_end=1.0):
+#: the wet-bed check for each solver option of issue 13 (scheme overrides, smoothing-length rule)
+STOKER_OPTIONS = {
+    "baseline (verlet, artificial α = 0.02, wendland)": (dict(integrator="verlet", alpha=0.02), None),
+    "kernel quadratic (h = 0.92·√2 dx)": (dict(integrator="verlet", alpha=0.02, kernel="quadratic"), dict(coef_h=0.92)),
+    "kernel gaussian (h = 0.92·√2 dx)": (dict(integrator="verlet", alpha=0.02, kernel="gaussian"), dict(coef_h=0.92)),
+    "kernel cubic_spline (h = 0.92·√2 dx)": (dict(integrator="verlet", alpha=0.02, kernel="cubic_spline"), dict(coef_h=0.92)),
+    "integrator symplectic": (dict(integrator="symplectic", alpha=0.02), None),
+    "integrator predictor_corrector": (dict(integrator="predictor_corrector", alpha=0.02), None),
+    "integrator beeman": (dict(integrator="beeman", alpha=0.02), None),
+    "riemann parshikov β = 1.2 (laminar, no δ-SPH)": (dict(integrator="symplectic", riemann="parshikov", beta=1.2), None),
+    "riemann parshikov β = 1.2, laminar+SPS": (dict(integrator="symplectic", riemann="parshikov", beta=1.2,
+                                                    viscosity="laminar_sps"), None),
+    "filter shepard / 30 (no δ-SPH)": (dict(integrator="verlet", alpha=0.02, density_filter="shepard",
+                                            density_diffusion="none"), None),
+    "filter mls / 30 (no δ-SPH)": (dict(integrator="verlet", alpha=0.02, density_filter="mls",
+                                        density_diffusion="none"), None),
+    "boundary repulsive": (dict(integrator="verlet", alpha=0.02, boundary="repulsive"), None),
+}
+
+
+def stoker_check(dx, d0=0.15, d1=0.045, x0=1.0, t_end=1.0, scheme=None, h_rule=None):
     hm, um, S = stoker(d0, d1, G)
-    case = make_case(domain=dict(x=[0.0, 3.0], z=[0.0, 0.4]), resolution=dict(dx=dx, coef_dx=1.4142136),
-                     eos=dict(coef_sound=10.0), scheme=dict(integrator="verlet", alpha=0.02),
+    case = make_case(domain=dict(x=[0.0, 3.0], z=[0.0, 0.4]),
+                     resolution=dict(dx=dx, **(h_rule or dict(coef_dx=1.4142136))),
+                     eos=dict(coef_sound=10.0), scheme=scheme or dict(integrator="verlet", alpha=0.02),
                      time=dict(end=t_end, output_interval=t_end),
                      fluid_regions=[dict(type="box", x=[0.0, x0], z=[0.0, d0]), dict(type="box", x=[x0, 3.0], z=[0.0, d1])],
                      solids=[dict(type="tank", x=[0.0, 3.0], z=[0.0, 0.4])])
@@ -109,7 +130,12 @@ def ritter_check(dx, d0=0.3, x0=0.3, t_end=0.5):
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--fine", action="store_true", help="also run at half the test spacing")
+    ap.add_argument("--options", action="store_true", help="only the wet-bed check, once per solver option")
     a = ap.parse_args()
+    if a.options:
+        for label, (scheme, h_rule) in STOKER_OPTIONS.items():
+            print(json.dumps({"option": label, **stoker_check(0.0075, scheme=scheme, h_rule=h_rule)}), flush=True)
+        sys.exit(0)
     runs = [lambda: hydrostatic(0.01), lambda: hydrostatic(0.01, "verlet"), lambda: stoker_check(0.0075),
             lambda: ritter_check(0.01)]
     if a.fine:

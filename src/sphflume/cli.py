@@ -1,6 +1,7 @@
 """Command line: a thin layer over the Python API.
 
     sphflume cases                       list the built-in cases
+    sphflume options                     every solver option, its equation, reference and SPHysics input
     sphflume check FILE                  validate a case file, run nothing
     sphflume run CASE_OR_FILE [--out DIR] [--end-time T] [--threads N] [--set KEY=VALUE ...]
                  [--resolution NAME] [--scheme NAME] [--domain NAME] [--overwrite] [--force]
@@ -8,6 +9,8 @@
     sphflume validate CASE [--resolution preview|thesis|fine] [...]   run, then write the report
     sphflume report CASE RUN_DIR                                      rebuild a report from a run
     sphflume compare RUN_DIR RUN_DIR ... [--out DIR]                  runs of one lab case side by side
+    sphflume sphysics FOLDER [--case CASE] [--extract INPUT] [--out DIR] [--nb N]   a SPHysics 2D run
+                 read back: frames, the case's measurements, the thesis' appendix-A extraction
 """
 from __future__ import annotations
 
@@ -46,6 +49,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="sphflume", description="A numerical wave flume on weakly-compressible SPH.")
     sub = p.add_subparsers(dest="command", required=True)
     sub.add_parser("cases", help="list the built-in cases")
+    sub.add_parser("options", help="list every solver option with its equation, reference and SPHysics input")
     c = sub.add_parser("check", help="validate a case file (or built-in case) without running it")
     c.add_argument("case", help="built-in case name or path to a TOML case file")
     c.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a case key")
@@ -82,6 +86,22 @@ def _parser() -> argparse.ArgumentParser:
                         "records overlaid)")
     cp.add_argument("runs", nargs="+", help="the runs' output folders")
     cp.add_argument("--out", help="where to write compare.md/.html (default: sphflume_out/compare_CASE)")
+    sp = sub.add_parser("sphysics", help="read a SPHysics 2D run (PART files, DT) back: sphflume frames, "
+                        "a case's measurements, the thesis' appendix-A extraction")
+    sp.add_argument("folder", help="the SPHysics run folder (PART_0001…, DT, matlabin)")
+    sp.add_argument("--case", help="a case (built-in or TOML) whose measurements to run on the frames; it must "
+                    "give the run's h, c0, ρ0 and γ")
+    sp.add_argument("--extract", help="an appendix-A extraction input file (A.1, or A.2 with the slope's angle "
+                    "and origin)")
+    sp.add_argument("--out", help="output folder (default: FOLDER/sphflume)")
+    sp.add_argument("--nb", type=int, help="boundary particles at the top of each PART file (default: matlabin's)")
+    sp.add_argument("--nbf", type=int, help="of which fixed (default: matlabin's, else all)")
+    sp.add_argument("--overwrite", action="store_true", help="clear the output folder if it holds another run")
+    sp.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key of the case")
+    for q in (sp,):
+        q.add_argument("--resolution", help="the case's resolution variant")
+        q.add_argument("--scheme", help="the case's scheme variant")
+        q.add_argument("--domain", help="the case's domain variant")
     return p
 
 
@@ -135,12 +155,25 @@ def _main(args) -> int:
             t.add_row(name, desc)
         Console().print(t)
         return 0
+    if args.command == "options":
+        from rich.console import Console
+        from rich.table import Table
+        from sphflume.setup.case.options import OPTIONS
+        t = Table(title="solver options (\\[scheme] keys of a case file; docs/options.md)")
+        for col in ("key", "value", "what it does", "reference", "SPHysics 2D"):
+            t.add_column(col)
+        for o in OPTIONS:
+            t.add_row(o.key, o.value, o.what, o.reference, o.sphysics)
+        Console().print(t)
+        return 0
     if args.command == "report":
         return _report(args.case, args.run_dir)
     if args.command == "compare":
         return _compare(args.runs, args.out)
     if args.command == "resume":
         return _resume(args)
+    if args.command == "sphysics":
+        return _sphysics(args)
     case = load_case(args.case, parse_overrides(args.set), _variants(args))
     if args.command == "validate":
         from sphflume import experiments
@@ -183,6 +216,23 @@ def _run(case, args) -> int:
         print(f"error: {err}", file=sys.stderr)
         return 2
     return _go(sim)
+
+
+def _sphysics(args) -> int:
+    from pathlib import Path
+    from sphflume.io.sphysics import SPHysicsError
+    from sphflume.replay import sphysics
+    case = load_case(args.case, parse_overrides(args.set), _variants(args)) if args.case else None
+    out = args.out or str(Path(args.folder) / "sphflume")
+    try:
+        run = sphysics(args.folder, out, case=case, extract=args.extract, nb=args.nb, nbf=args.nbf,
+                       overwrite=args.overwrite)
+    except (SPHysicsError, ValueError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    print(f"{args.folder}: {run.info['frames']} frames to t = {run.info['t_end']:.4g} s → {out} "
+          f"({', '.join(['frames'] + run.info['measurements'])})")
+    return 0
 
 
 def _resume(args) -> int:

@@ -23,7 +23,7 @@ from sphflume.engine import boundaries, integrators, loops
 from sphflume.engine.guard import Guard
 from sphflume.engine.damping import DampingZones
 from sphflume.engine.neighbours import CellList, Grid, gather
-from sphflume.engine.particles import FLUID, ParticleSet
+from sphflume.engine.particles import FIXED, FLUID, ParticleSet
 from sphflume.engine.watch import Watch
 from sphflume.physics import eos, filters, timestep
 from sphflume.physics.mdbc import WET_MIN
@@ -97,10 +97,32 @@ class Model:
         self.boundary.setup(self, built)
         self.guard = Guard(walls.obstacles(case, self.layers), min(res.dx, res.spacing_z)) \
             if sch.no_penetration else None
-        p = self.particles
+        self.filter_method = filters.FILTERS[sch.density_filter]
+        self._allocate()
+        self.dt_cfl0 = sch.cfl * h / self.c0
+        st = case.stability
+        # a fluid particle has left only once it is past the boundary band: a wall that is not on
+        # a lattice line has its first layer up to dx beyond the domain edge, and water next to
+        # it may drift past the edge without going through anything
+        band = self.layers * max(res.dx, res.spacing_z)
+        (x0, x1), (z0, z1) = case.domain.x, case.domain.z
+        self.watch = Watch(x0 - band, x1 + band, z0 - band, z1 + band, st.rho_min * fl.rho0, st.rho_max * fl.rho0,
+                           st.dt_min if st.dt_min is not None else 1e-3 * self.dt_cfl0, rho0=fl.rho0,
+                           fluid_density_only=self.boundary.fluid_density_only)
+        self.filter_steps = 0   # steps since the run began, for the filter's every-N rule
+        self.evaluations = 0
+        self.sorts = 0          # cell sorts so far (evaluations and refreshes)
+        self.refreshes = 0      # refreshes that did work (a fresh state is not refreshed again)
+        self._fresh = False     # sorted and state computed since the particles last moved
+        self._p_fresh = False   # self._p holds the pressure of the current state
+
+    def _allocate(self) -> None:
+        """The cell list over the particles and the domain, and the work arrays of the particles."""
+        p, case = self.particles, self.case
+        dtype = p.f.dtype
         (x0, x1), (z0, z1) = case.domain.x, case.domain.z
         grid = Grid.covering(min(x0, p.x.min()), max(x1, p.x.max()), min(z0, p.z.min()),
-                             max(z1, p.z.max()), self.loops.support * h)
+                             max(z1, p.z.max()), self.loops.support * self.params.h)
         self.cells = CellList(grid, p.n)
         n = p.n
         self.rates = Rates(np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(n, dtype))
@@ -113,23 +135,28 @@ class Model:
         # corrected gradients of ρ, u, w (Riemann solver's reconstruction), recomputed every evaluation
         self.grad = np.zeros((6, n if self.loops.uses_gradients else 1), dtype)
         self.keys_sorted = np.empty(n, np.uint32)
-        self.dt_cfl0 = sch.cfl * h / self.c0
-        st = case.stability
-        # a fluid particle has left only once it is past the boundary band: a wall that is not on
-        # a lattice line has its first layer up to dx beyond the domain edge, and water next to
-        # it may drift past the edge without going through anything
-        band = self.layers * max(res.dx, res.spacing_z)
-        self.watch = Watch(x0 - band, x1 + band, z0 - band, z1 + band, st.rho_min * fl.rho0, st.rho_max * fl.rho0,
-                           st.dt_min if st.dt_min is not None else 1e-3 * self.dt_cfl0, rho0=fl.rho0,
-                           fluid_density_only=self.boundary.fluid_density_only)
-        self.filter_method = filters.FILTERS[sch.density_filter]
-        self.filter_steps = 0   # steps since the run began, for the filter's every-N rule
         self._rho_filtered = np.zeros(n if self.filter_method else 1, dtype)
-        self.evaluations = 0
-        self.sorts = 0          # cell sorts so far (evaluations and refreshes)
-        self.refreshes = 0      # refreshes that did work (a fresh state is not refreshed again)
-        self._fresh = False     # sorted and state computed since the particles last moved
-        self._p_fresh = False   # self._p holds the pressure of the current state
+
+    def load_frame(self, x, z, vx, vz, rho, kind, mass: float) -> None:
+        """Replace the particles by a state computed elsewhere (a SPHysics PART file: positions
+        [m], velocities [m/s], densities [kg/m³], kinds), with particle mass ``mass`` [kg/m], for
+        measurements on it. Boundary treatments with rows of their own (mDBC) cannot take one."""
+        if self.boundary.extra_fields:
+            raise ValueError(f"a frame from elsewhere has no {self.boundary.extra_fields} for boundary "
+                             f"'{self.boundary.name}': use dbc or repulsive to measure it")
+        n = x.size
+        kind = np.ascontiguousarray(kind, np.int8)
+        # which solid each fixed particle stands for (its force), from the nearest exposed surface
+        _, _, solid = walls.ghost_offsets(self.case, x, z, kind, np.full(n, -1),
+                                          reach=self.loops.support * self.params.h)
+        solid = np.where(kind == FIXED, solid, -1)
+        self.particles = ParticleSet(x, z, vx, vz, rho, kind, None, solid, self.particles.f.dtype,
+                                     self.integrator.extra_fields)
+        self.integrator.init_state(self.particles)
+        self.params = self.params._replace(mass=float(mass))
+        self._allocate()
+        self.rates.ax[:n] = 0.0
+        self.moved()
 
     # ------------------------------------------------------------------ evaluation
 

@@ -1,0 +1,115 @@
+"""SPHysics 2D runs read back: their PART files become sphflume frames (ParaView,
+``read_results``), and sphflume's measurements — a case's gauges, pressure probes, forces (both
+methods), velocity profiles, overtopping, runup — or the thesis' appendix-A extraction run on
+them, as on a run of sphflume's own (the thesis' appendix A did this with hand-written C++).
+
+    sphysics(folder, out_dir, case=None, extract=None)  →  io.results.Run
+
+Every measurement samples every PART file (a measurement's own interval does not apply: the
+frames are what there is). With a case, the particles of each frame are put in the case's model
+(``Model.load_frame``): the case must give the run's h, c0, ρ0 and γ, which is checked on the
+first frame (the file's pressures against the equation of state of its densities).
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from sphflume import measure
+from sphflume.engine.model import Model
+from sphflume.engine.particles import FLUID, ParticleSet
+from sphflume.io.folder import RunFolder
+from sphflume.io.output import write_json
+from sphflume.io.results import Run
+from sphflume.io.sphysics import Extraction, SPHysicsError, SPHysicsRun
+from sphflume.measure import extraction
+from sphflume.setup.case import Case, CaseError
+
+#: largest relative misfit of the file's pressures to the case's equation of state
+PRESSURE_MISFIT = 1e-3
+
+
+def _eos_check(case: Case, model: Model, cols: dict, fluid: np.ndarray, path) -> None:
+    from sphflume.physics.eos import pressure
+    rho, p = cols["rho"][fluid], cols["p"][fluid]
+    prm = model.params
+    mine = np.array([pressure(r, prm.rho0, prm.b, prm.gamma) for r in rho])
+    scale = max(np.abs(p).max(), 1.0)
+    misfit = np.abs(mine - p).max() / scale
+    if misfit > PRESSURE_MISFIT:
+        s = (rho / prm.rho0) ** prm.gamma - 1.0
+        ok = np.abs(s) > 1e-6
+        b = float(np.dot(s[ok], p[ok]) / np.dot(s[ok], s[ok])) if ok.any() else float("nan")
+        c0 = math.sqrt(b * prm.gamma / prm.rho0) if b > 0 else float("nan")
+        raise CaseError(case.source, "eos", f"the SPHysics run's pressures ({path}) are not the case's equation "
+                        f"of state of their densities (misfit {misfit:.1%}); they fit c0 = {c0:.4g} m/s "
+                        f"(γ = {prm.gamma:g}, ρ0 = {prm.rho0:g}): set eos.c0 = {c0:.4g}")
+
+
+def sphysics(folder, out_dir, case: Case | None = None, extract=None, nb: int | None = None,
+             nbf: int | None = None, overwrite: bool = False) -> Run:
+    """Read the SPHysics 2D run in ``folder`` into the sphflume run folder ``out_dir``: its frames,
+    the case's measurements (if ``case``) and the appendix-A extraction of the input file
+    ``extract`` (``extract_Cx=<centre>.csv`` per column). Returns the run."""
+    run = SPHysicsRun.open(folder, nb, nbf)
+    ex = Extraction.read(extract) if extract is not None else None
+    if ex is not None:
+        if ex.nb != run.nb:
+            raise SPHysicsError(extract, f"nb = {ex.nb} boundary particles, the run's is {run.nb}")
+        if ex.num_part > len(run.parts):
+            raise SPHysicsError(extract, f"num_part = {ex.num_part}, the run has {len(run.parts)} PART files")
+    out = RunFolder(out_dir)
+    out.claim("overwrite" if overwrite else "new")
+    source = {"sphysics": str(Path(folder).resolve()), "part_files": len(run.parts), "nb": run.nb, "nbf": run.nbf}
+    info = {"status": "running", "source": source,
+            "case": case.model_dump(mode="json") if case is not None else {"name": "sphysics"}}
+    write_json(out / "run.json", info)
+    model = Model(case) if case is not None else None
+    ms = measure.build(model, case, out, skip={"wavemakers"}) if case is not None else []
+    direct = case is not None and any(f.method == "boundary" for f in case.forces)
+    writer = out.vtk() if case is None else None
+    logs = []
+    if ex is not None:
+        logs = [out.csv(f"extract_Cx={c:g}.csv", extraction.column_names(ex)) for c in ex.centres()]
+    n_frames = 0
+    t = 0.0
+    try:
+        for k, (t, cols) in enumerate(run.frames()):
+            n = cols["x"].size
+            kind = run.kinds(n)
+            fluid = kind == FLUID
+            if model is not None:
+                if k == 0:
+                    _eos_check(case, model, cols, fluid, run.initial or run.parts[0])
+                model.load_frame(cols["x"], cols["z"], cols["u"], cols["w"], cols["rho"], kind,
+                                 float(np.median(cols["m"][fluid])))
+                if direct:
+                    model.evaluate()  # the boundary particles' reactions to this state
+                model.refresh()
+                for m in ms:
+                    m.sample(model, t)
+            else:
+                p = ParticleSet(cols["x"], cols["z"], cols["u"], cols["w"], cols["rho"], kind)
+                writer.write(t, p, cols["p"])
+            part_no = k if run.initial is not None else k + 1  # 0: IPART; the extraction reads PART 1…num_part
+            if ex is not None and 1 <= part_no <= ex.num_part:
+                rows = extraction.sample(ex, cols["x"][run.nb:], cols["z"][run.nb:], cols["u"][run.nb:],
+                                         cols["p"][run.nb:])
+                for log, row in zip(logs, rows):
+                    log.row(t, row, ".6g")
+            n_frames += 1
+    except BaseException as err:
+        write_json(out / "run.json", {**info, "status": "failed", "diagnosis": f"{type(err).__name__}: {err}"})
+        raise
+    finally:
+        for m in ms:
+            m.close(model, t, "completed")
+        for log in logs:
+            log.close()
+        out.release()
+    info.update(status="completed", frames=n_frames, t_end=t,
+                measurements=[m.name for m in ms] + (["extraction"] if ex is not None else []))
+    write_json(out / "run.json", info)
+    return Run(out.path)

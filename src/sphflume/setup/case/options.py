@@ -1,0 +1,57 @@
+"""Every solver option a case's ``[scheme]`` may choose, with its equation, its reference and its
+SPHysics 2D equivalent: the one source of ``sphflume options`` and of docs/options.md (a test
+checks that each value the schema accepts is listed here, and that the page is this table)."""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+
+class Option(NamedTuple):
+    key: str          # scheme key
+    value: str        # the value that selects it
+    what: str         # what it does, with its equation
+    reference: str    # where it comes from
+    sphysics: str     # the SPHysics 2D input that selects the same (— where SPHysics has none)
+
+
+OPTIONS = [
+    Option("kernel", "cubic_spline", "cubic B-spline, support 2h (thesis eqs 3-6…3-10)", "Monaghan & Lattanzio 1985", "i_kernel = 3"),
+    Option("kernel", "quadratic", "W = 3/(2πh²)(q²/4 − q + 1), support 2h; its gradient peaks at r = 0", "Johnson et al. 1996", "i_kernel = 2"),
+    Option("kernel", "gaussian", "W ∝ e^(−q²), cut smoothly at 3h and renormalised (SPHysics cuts it at 2h, losing 1.8 % of its mass)", "Gingold & Monaghan 1977", "i_kernel = 1"),
+    Option("kernel", "wendland_c2", "Wendland C2 (default), support 2h", "Wendland 1995", "i_kernel = 5 (quintic)"),
+    Option("integrator", "verlet", "leapfrog eqs 3-15…3-17, an Euler step (3-19…3-22) every verlet_euler_every = 40; one evaluation a step", "Verlet 1967", "i_algorithm = 2"),
+    Option("integrator", "symplectic", "position Verlet, half step then full step (default); two evaluations", "Leimkuhler 1997", "i_algorithm = 3"),
+    Option("integrator", "predictor_corrector", "φ to the half step with the rates at n, then φⁿ⁺¹ = φⁿ + Δt Fⁿ⁺½; two evaluations", "Monaghan 1989", "i_algorithm = 1"),
+    Option("integrator", "beeman", "Beeman's predictor–corrector with the previous step's rates (third order in position); two evaluations", "Beeman 1976", "i_algorithm = 4"),
+    Option("viscosity", "artificial", "Πᵢⱼ = −α c̄ μᵢⱼ/ρ̄ for approaching pairs (eqs 3-26, 3-29); alpha (0.01)", "Monaghan 1992", "i_viscos = 1"),
+    Option("viscosity", "laminar", "4ν term of eq 3-27; fluid.nu", "Lo & Shao 2002", "i_viscos = 2"),
+    Option("viscosity", "laminar_sps", "eq 3-28: laminar + sub-particle-scale stress, smagorinsky 0.12, blending 0.0066", "Gotoh et al. 2001; Dalrymple & Rogers 2006", "i_viscos = 3"),
+    Option("density_diffusion", "none", "no density diffusion (the thesis')", "—", "(none)"),
+    Option("density_diffusion", "molteni", "δ-SPH: 2δhc0 Σ (ρⱼ − ρᵢ) xᵢⱼ·∇W/(r² + η²) Vⱼ; delta (0.1)", "Molteni & Colagrossi 2009", "—"),
+    Option("density_diffusion", "fourtakas", "δ-SPH of the dynamic density only (hydrostatic part removed; default)", "Fourtakas et al. 2019", "—"),
+    Option("riemann", "none", "classical SPH continuity (eq 3-12) and pressure gradient (eq 3-13) (default)", "—", "iRiemannSolver = 0"),
+    Option("riemann", "parshikov", "non-conservative Riemann solver: acoustic star state between each pair, MUSCL reconstruction with the β-minmod limiter beta (1.2); no artificial viscosity with it", "Parshikov et al. 1999; Parshikov & Medin 2002", "iRiemannSolver = 2, iTVD = 1, beta_lim"),
+    Option("density_filter", "none", "no filter (default)", "—", "i_densityFilter = 0"),
+    Option("density_filter", "shepard", "ρᵢ = Σ mⱼWᵢⱼ / Σ VⱼWᵢⱼ every filter_every (30) steps (zeroth order)", "Colagrossi & Landrini 2003", "i_densityFilter = 1"),
+    Option("density_filter", "mls", "moving-least-squares density, first order, every filter_every (30) steps", "Dilts 1999; Colagrossi & Landrini 2003", "i_densityFilter = 2"),
+    Option("boundary", "dbc", "dynamic boundary particles: they obey continuity, ρ ≥ ρ0 (default)", "Crespo et al. 2007", "iBC = 2 (Dalrymple)"),
+    Option("boundary", "mdbc", "boundary density extrapolated from a ghost node mirrored in the wall; wall_velocity free_slip / no_slip / wall", "English et al. 2021", "—"),
+    Option("boundary", "repulsive", "walls push with R(ψ) = 0.01c²/h (1 − q)/√q scaled by depth and approach speed; wall particles out of the sums", "Monaghan & Kos 1999", "iBC = 1 (Monaghan)"),
+    Option("no_penetration", "true", "a fluid particle a step carries behind a wall is put back on it (engine/guard.py; counted in run.json)", "sphflume", "—"),
+    Option("precision", "float32", "particle fields in single precision (half the memory); float64 default", "—", "(compile-time kind)"),
+]
+
+#: The keys whose every accepted value must be listed above (the test compares with the schema).
+CHOICE_KEYS = ("kernel", "integrator", "viscosity", "density_diffusion", "riemann", "density_filter", "boundary")
+
+
+def markdown() -> str:
+    """docs/options.md: the table above as a page."""
+    lines = ["# Solver options", "",
+             "Every `[scheme]` option of a case file, with its equation and reference and the SPHysics 2D",
+             "input that selects the same scheme (thesis chapter 3). Generated from",
+             "`src/sphflume/setup/case/options.py`; `sphflume options` prints the same table.", "",
+             "| key | value | what it does | reference | SPHysics 2D |", "|---|---|---|---|---|"]
+    for o in OPTIONS:
+        lines.append(f"| `{o.key}` | `{o.value}` | {o.what} | {o.reference} | {o.sphysics} |")
+    return "\n".join(lines) + "\n"
