@@ -100,6 +100,7 @@ OPTIONS = {
     # same noise)
     "shepard": (dict(density_filter="shepard", density_diffusion="none"), None, 0.01),
     "mls": (dict(density_filter="mls", density_diffusion="none"), None, 0.01),
+    "xsph": (dict(xsph=0.5), None, 0.01),
 }
 #: options whose bottom pressure the issue bounds at 2 % (issue 13: Riemann and each filter)
 TIGHT = {"riemann", "shepard", "mls"}

@@ -61,7 +61,7 @@ class _Oscillator:
     def move_boards(self, t):
         pass
 
-    def positions_updated(self, t):
+    def positions_updated(self, t, dt=0.0):
         pass
 
 

@@ -61,3 +61,30 @@ def test_every_builtin_case_validates_and_builds(capsys):
     for name in sphflume.builtin_cases():
         assert main(["check", name]) == 0
     assert capsys.readouterr().out.count(": ok") == len(sphflume.builtin_cases())
+
+
+def test_frames_carry_the_vorticity_of_a_rigid_rotation(tmp_out):
+    # eq 3-30 on a rigid rotation v = Ω × r (Ω = 2 rad/s counter-clockwise in the x–z plane):
+    # ω = ∂u/∂z − ∂w/∂x = −2Ω = −4 /s everywhere (negative counter-clockwise, the thesis' sign).
+    # Measured on the frame written at t = 0 for particles whose support is full (2h inside the
+    # water): within 2 % (the uncorrected SPH gradient on a lattice: the moment M = 0.992)
+    import numpy as np
+    from conftest import make_case
+    from sphflume.engine.particles import FLUID
+    case = make_case(time=dict(end=1e-4, output_interval=1e-4),
+                     fluid_regions=[dict(type="still_water", level=0.5)])
+    sim = sphflume.Simulation(case, out_dir=tmp_out, progress=False)
+    p = sim.particles
+    om = 2.0
+    p.vx[:] = -om * (p.z - 0.25)
+    p.vz[:] = om * (p.x - 0.5)
+    sim.model.moved()
+    w = sim.model.vorticity()
+    h = sim.params.h
+    inner = (p.kind == FLUID) & (np.abs(p.x - 0.5) < 0.5 - 3 * h) & (p.z > 3 * h) & (p.z < 0.5 - 3 * h)
+    assert inner.sum() > 100
+    assert np.allclose(w[inner], -2 * om, rtol=0.02), (w[inner].min(), w[inner].max())
+    assert (w[p.kind != FLUID] == 0).all()
+    res = sim.run()
+    fr = res.frame(0)
+    assert "vorticity" in fr and fr["vorticity"].size == p.n

@@ -29,20 +29,26 @@ def test_limiter(beta):
         assert lim(-a, -b, beta) == -m
 
 
+def _state(rho):
+    p = eos.pressure(rho, RHO0, B, GAMMA)
+    return p, eos.sound_speed(rho, RHO0, C0, GAMMA)
+
+
 def test_star_state():
     # equal states: p* = p, U* = U (no dissipation)
     rho = 1003.0
-    p = eos.pressure(rho, RHO0, B, GAMMA)
-    ps, us = parshikov.star_state(rho, 0.3, rho, 0.3, RHO0, B, GAMMA, C0)
+    p, c = _state(rho)
+    ps, us = parshikov.star_state(rho, 0.3, p, c, rho, 0.3, p, c)
     assert ps == pytest.approx(p, rel=1e-12) and us == pytest.approx(0.3, rel=1e-12)
     # the acoustic jump conditions: two states colliding at ±U with equal density give
     # p* = p + ρc U (Joukowsky) and U* = 0
-    c = eos.sound_speed(rho, RHO0, C0, GAMMA)
-    ps, us = parshikov.star_state(rho, 0.5, rho, -0.5, RHO0, B, GAMMA, C0)
+    ps, us = parshikov.star_state(rho, 0.5, p, c, rho, -0.5, p, c)
     assert ps == pytest.approx(p + rho * c * 0.5, rel=1e-12) and abs(us) < 1e-12
     # a pressure jump at rest drives the flow from high to low: U* = (p_L − p_R)/(Z_L + Z_R) > 0
-    ps, us = parshikov.star_state(1002.0, 0.0, 1000.0, 0.0, RHO0, B, GAMMA, C0)
-    assert us > 0 and eos.pressure(1000.0, RHO0, B, GAMMA) < ps < eos.pressure(1002.0, RHO0, B, GAMMA)
+    pl, cl = _state(1002.0)
+    pr, cr = _state(1000.0)
+    ps, us = parshikov.star_state(1002.0, 0.0, pl, cl, 1000.0, 0.0, pr, cr)
+    assert us > 0 and pr < ps < pl
 
 
 def test_pair_reduces_to_classical_sph_for_equal_states():
@@ -52,8 +58,9 @@ def test_pair_reduces_to_classical_sph_for_equal_states():
     pr2 = eos.pressure(rho, RHO0, B, GAMMA) / rho ** 2
     dx, dz, fw, vol = 0.006, -0.004, -3.0e7, 0.1 / rho
     r2 = dx * dx + dz * dz
-    a = parshikov.pair(PRM, dx, dz, r2, fw, rho, rho, pr2, pr2, 0.2, -0.1, 0.2, -0.1, vol, Z6, Z6)
-    b = none.pair(PRM, dx, dz, r2, fw, rho, rho, pr2, pr2, 0.2, -0.1, 0.2, -0.1, vol, Z6, Z6)
+    c = eos.sound_speed(rho, RHO0, C0, GAMMA)
+    a = parshikov.pair(PRM, dx, dz, r2, fw, rho, rho, pr2, pr2, c, c, 0.2, -0.1, 0.2, -0.1, vol, Z6, Z6)
+    b = none.pair(PRM, dx, dz, r2, fw, rho, rho, pr2, pr2, c, c, 0.2, -0.1, 0.2, -0.1, vol, Z6, Z6)
     for u, v in zip(a, b):
         assert u == pytest.approx(v, rel=1e-12, abs=1e-9)  # dρ terms are ~1e3: 1e-9 is round-off
 
@@ -68,8 +75,12 @@ def test_reconstruction_removes_the_dissipation_of_a_linear_field():
     fw, vol = -3.0e7, 1e-4
     pr2i = eos.pressure(rho_i, RHO0, B, GAMMA) / rho_i ** 2
     pr2j = eos.pressure(rho_j, RHO0, B, GAMMA) / rho_j ** 2
-    _, az2, dr2 = parshikov.pair(PRM, dx, dz, dz * dz, fw, rho_i, rho_j, pr2i, pr2j, 0, 0, 0, 0, vol, g, g)
-    _, _, dr1 = parshikov.pair(PRM, dx, dz, dz * dz, fw, rho_i, rho_j, pr2i, pr2j, 0, 0, 0, 0, vol, Z6, Z6)
-    assert abs(dr2) < 1e-9 and abs(dr1) > 1e-3
+    ci, cj = eos.sound_speed(rho_i, RHO0, C0, GAMMA), eos.sound_speed(rho_j, RHO0, C0, GAMMA)
+    _, az2, dr2 = parshikov.pair(PRM, dx, dz, dz * dz, fw, rho_i, rho_j, pr2i, pr2j, ci, cj, 0, 0, 0, 0, vol, g, g)
+    _, _, dr1 = parshikov.pair(PRM, dx, dz, dz * dz, fw, rho_i, rho_j, pr2i, pr2j, ci, cj, 0, 0, 0, 0, vol, Z6, Z6)
+    # (what remains, 3e-8 of the first-order diffusion, is the third-order remainder of the EoS
+    # expansion the solver uses for the reconstructed states)
+    assert abs(dr1) > 1.0 and abs(dr2) < 1e-6 * abs(dr1)
     p_mid = eos.pressure(0.5 * (rho_i + rho_j), RHO0, B, GAMMA)
-    assert az2 == pytest.approx(-2 * p_mid / (rho_i * rho_j) * fw * dz, rel=1e-9)
+    # p* is the midpoint pressure to the linearised EoS' O(Δρ/ρ)² (Δρ = 0.08 kg/m³: 1e-8 relative)
+    assert az2 == pytest.approx(-2 * p_mid / (rho_i * rho_j) * fw * dz, rel=1e-6)

@@ -21,12 +21,13 @@ from sphflume.engine.particles import FLUID
 G = 9.81
 
 
-def hydrostatic(dx, integrator="symplectic", t_end=1.5, t_avg=0.5):
+def hydrostatic(dx, integrator="symplectic", t_end=1.5, t_avg=0.5, scheme=None, h_rule=None):
     depth = 0.5
     probes = [dict(name=f"x{x}_z{z}", x=x, z=z) for x, z in
               [(0.5, 0.1), (0.5, 0.2), (0.5, 0.3), (0.5, 0.4), (0.03, 0.1), (0.03, 0.25), (0.97, 0.4)]]
-    case = make_case(domain=dict(x=[0.0, 1.0], z=[0.0, 0.8]), resolution=dict(dx=dx, coef_dx=1.4142136),
-                     eos=dict(coef_sound=20.0), scheme=dict(integrator=integrator),
+    case = make_case(domain=dict(x=[0.0, 1.0], z=[0.0, 0.8]),
+                     resolution=dict(dx=dx, **(h_rule or dict(coef_dx=1.4142136))),
+                     eos=dict(coef_sound=20.0), scheme={"integrator": integrator, **(scheme or {})},
                      time=dict(end=t_end, output_interval=t_end), pressure_probes=probes, gauge_interval=0.02)
     sim = sphflume.Simulation(case, overwrite=True, out_dir="/tmp/val_hs", write_vtk=False, progress=False)
     s = []
@@ -46,7 +47,7 @@ def hydrostatic(dx, integrator="symplectic", t_end=1.5, t_avg=0.5):
     late = d[:, 0] >= t_avg
     probe_ratio = {pr["name"]: round(float(d[late, k + 1].mean() / (1000 * G * (depth - pr["z"]))), 4)
                    for k, pr in enumerate(probes)}
-    return dict(check="hydrostatic", dx=dx, integrator=integrator, particles=sim.particles.n,
+    return dict(check="hydrostatic", dx=dx, integrator=integrator, scheme=scheme or {}, particles=sim.particles.n,
                 probes_mean_over_rho_g_depth=probe_ratio,
                 p_bottom_over_rho_g_d=float(s[:, 0].mean() / (1000 * G * depth)),
                 p_bottom_range=[float(s[:, 0].min() / (1000 * G * depth)), float(s[:, 0].max() / (1000 * G * depth))],
@@ -70,6 +71,22 @@ STOKER_OPTIONS = {
     "filter mls / 30 (no δ-SPH)": (dict(integrator="verlet", alpha=0.02, density_filter="mls",
                                         density_diffusion="none"), None),
     "boundary repulsive": (dict(integrator="verlet", alpha=0.02, boundary="repulsive"), None),
+    "xsph ε = 0.5": (dict(integrator="verlet", alpha=0.02, xsph=0.5), None),
+}
+
+
+#: the hydrostatic tank for each option of issue 13 (scheme overrides, smoothing-length rule)
+HYDRO_OPTIONS = {
+    "baseline (symplectic, wendland, δ-SPH)": ({}, None),
+    "kernel quadratic (h = 0.92·√2 dx)": (dict(kernel="quadratic"), dict(coef_h=0.92)),
+    "kernel gaussian (h = 0.92·√2 dx)": (dict(kernel="gaussian"), dict(coef_h=0.92)),
+    "integrator predictor_corrector": (dict(integrator="predictor_corrector"), None),
+    "integrator beeman": (dict(integrator="beeman"), None),
+    "riemann parshikov β = 1.2": (dict(riemann="parshikov", beta=1.2), None),
+    "filter shepard / 30": (dict(density_filter="shepard", density_diffusion="none"), None),
+    "filter mls / 30": (dict(density_filter="mls", density_diffusion="none"), None),
+    "boundary repulsive": (dict(boundary="repulsive"), None),
+    "xsph ε = 0.5": (dict(xsph=0.5), None),
 }
 
 
@@ -131,9 +148,19 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--fine", action="store_true", help="also run at half the test spacing")
     ap.add_argument("--options", action="store_true", help="only the wet-bed check, once per solver option")
+    ap.add_argument("--hydro-options", action="store_true",
+                    help="only the hydrostatic tank at dx = 0.01, once per option of issue 13")
+    ap.add_argument("--only", help="with --options: only the options whose label contains this text")
     a = ap.parse_args()
+    if a.hydro_options:
+        for label, (scheme, h_rule) in HYDRO_OPTIONS.items():
+            print(json.dumps({"option": label, **hydrostatic(0.01, t_end=1.5, scheme=scheme, h_rule=h_rule)}),
+                  flush=True)
+        sys.exit(0)
     if a.options:
         for label, (scheme, h_rule) in STOKER_OPTIONS.items():
+            if a.only and a.only not in label:
+                continue
             print(json.dumps({"option": label, **stoker_check(0.0075, scheme=scheme, h_rule=h_rule)}), flush=True)
         sys.exit(0)
     runs = [lambda: hydrostatic(0.01), lambda: hydrostatic(0.01, "verlet"), lambda: stoker_check(0.0075),

@@ -194,7 +194,7 @@ class Verlet:
         euler = (self.count % self.euler_every == 0) or self.count == 1
         p, r = model.particles, model.rates
         _verlet_update(p.f, p.kind, r.ax, r.az, r.drho, dt, euler, model.boundary.density_floor)
-        model.positions_updated(t + dt)
+        model.positions_updated(t + dt, dt)
         return dt, dt_cfl
 
     def state(self) -> dict:
@@ -226,7 +226,7 @@ class Symplectic:
         model.move_boards(t + 0.5 * dt)  # the guard acts once a step, at its end (half its cost)
         model.evaluate()
         _symplectic_correct(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)
-        model.positions_updated(t + dt)
+        model.positions_updated(t + dt, dt)
         return dt, dt_cfl
 
     def state(self) -> dict:
@@ -259,7 +259,7 @@ class PredictorCorrector:
         model.move_boards(t + 0.5 * dt)
         model.evaluate()
         _midpoint_correct(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)
-        model.positions_updated(t + dt)
+        model.positions_updated(t + dt, dt)
         return dt, dt_cfl
 
     def state(self) -> dict:
@@ -297,7 +297,7 @@ class Beeman:
         model.move_boards(t + dt)
         model.evaluate()
         _beeman_correct(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)
-        model.positions_updated(t + dt)
+        model.positions_updated(t + dt, dt)
         return dt, dt_cfl
 
     def state(self) -> dict:

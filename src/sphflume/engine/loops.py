@@ -41,6 +41,13 @@ Params = namedtuple("Params", "h mass rho0 b gamma c0 g alpha nu eta2 delta cs_s
 #: its side of a Riemann problem is then first order.
 GRADIENT_DET_MIN = 0.3
 
+#: det M below which the kernel gradient correction leaves a particle's pressure term as it is:
+#: a support less than ~70 % full (within about h of the free surface), where M⁻¹ amplifies the
+#: truncation. Measured on the hydrostatic tank (dx = 0.01, validation/RESULTS.md): bottom
+#: pressure −0.9 % and ±1.2 % ringing when the surface layer is corrected down to det 0.3 (or
+#: 0.05), +0.11 % and ±0.1 % with 0.7.
+KGC_DET_MIN = 0.7
+
 
 @lru_cache(maxsize=None)
 def _jit(fn):
@@ -122,11 +129,12 @@ def pressure_field(prm, rho, p):
 
 @lru_cache(maxsize=None)
 def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_name: str = "none",
-          boundary_in_sums: bool = True):
+          boundary_in_sums: bool = True, correction: str = "none"):
     """Compile the loops of one scheme. Returns a namespace with ``interact``, ``sps_pass``,
     ``gradient_pass``, ``filter_pass``, ``fraction``, ``interpolate_linear``, ``mdbc_pass`` and
     the kernel's ``support``. Without ``boundary_in_sums`` (repulsive walls) the fluid's sums
-    skip the boundary particles and those get no rates."""
+    skip the boundary particles and those get no rates. ``correction`` (none, kernel, gradient)
+    corrects the pressure term's kernel gradient (thesis §3.3.4)."""
     kmod = kernels.get(kernel_name)
     vmod = viscosity.get(viscosity_name)
     dmod = diffusion.get(diffusion_name)
@@ -148,10 +156,12 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
             return 0.0, 0.0
         stress = None
 
-    # ---- fluid particle i: momentum (eq 3-13), continuity (3-12), δ-SPH, the viscous CFL rate
+    # ---- fluid particle i: momentum (eq 3-13), continuity (3-12), δ-SPH, the viscous CFL rate.
+    # One pair's terms, then the accumulation the kernel correction asks for (``correction``):
+    # none, or the pressure part kept apart with the sums that correct it once per particle
+    # (the correction is linear in the kernel gradient, so it applies to the sum: no per-pair cost)
     @nb.njit(inline="always", **OPTS)
-    def fluid_visit(acc, j, dx, dz, r2, d):
-        ax, az, dr, mu = acc
+    def fluid_pair(j, dx, dz, r2, d):
         (prm, vxi, vzi, rhoi, pri, ci, txi, tci, tzi, vx, vz, rho, kind, pr2, cs, vol, txx, txz, tzz,
          gi, grad) = d
         h = prm.h
@@ -167,20 +177,76 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
             gj = (grad[0, j], grad[1, j], grad[2, j], grad[3, j], grad[4, j], grad[5, j])
         else:
             gj = gi
-        px, pz, drc = flux_pair(prm, dx, dz, r2, fw, rhoi, rhoj, pri, pr2[j], vxi, vzi, vxj, vzj, volj, gi, gj)
+        px, pz, drc = flux_pair(prm, dx, dz, r2, fw, rhoi, rhoj, pri, pr2[j], ci, cs[j], vxi, vzi, vxj, vzj, volj,
+                                gi, gj)
         vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rhoj, ci, cs[j])
         if use_sps:
             sx, sz = stress_pair(txi, tci, tzi, txx[j], txz[j], tzz[j], rhoi, rhoj, fw, dx, dz)
         else:
             sx = sz = 0.0
         m = prm.mass
-        ax += m * (px + vxa + sx)
-        az += m * (pz + vza + sz)
-        dr += drc
         if kind[j] == FLUID:
-            dr += diff_pair(prm, rhoi, rhoj, dz, r2, ir2, fw, volj)
-        mu = max(mu, cv_rate(h, dvx, dvz, dx, dz, ir2))
-        return ax, az, dr, mu
+            drc += diff_pair(prm, rhoi, rhoj, dz, r2, ir2, fw, volj)
+        return m * px, m * pz, m * (vxa + sx), m * (vza + sz), drc, cv_rate(h, dvx, dvz, dx, dz, ir2), fw * volj
+
+    if correction == "none":
+        @nb.njit(inline="always", **OPTS)
+        def fluid_visit(acc, j, dx, dz, r2, d):
+            ax, az, dr, mu = acc
+            px, pz, ox, oz, drc, cv, _ = fluid_pair(j, dx, dz, r2, d)
+            return ax + px + ox, az + pz + oz, dr + drc, max(mu, cv)
+
+        @nb.njit(inline="always", **OPTS)
+        def fluid_start():
+            return (0.0, 0.0, 0.0, 0.0)
+
+        @nb.njit(inline="always", **OPTS)
+        def fluid_finish(acc, vol_i, prm):
+            return acc
+    elif correction == "gradient":
+        # kernel gradient correction (Bonet & Lok 1999; thesis §3.3.4): ∇̃ᵢW = Mᵢ⁻¹∇ᵢW with
+        # Mᵢ = Σⱼ Vⱼ (xⱼ − xᵢ) ⊗ ∇ᵢWᵢⱼ over the particles in the sums, applied to the pressure term
+        @nb.njit(inline="always", **OPTS)
+        def fluid_visit(acc, j, dx, dz, r2, d):
+            pax, paz, oax, oaz, dr, mu, mxx, mxz, mzz = acc
+            px, pz, ox, oz, drc, cv, vfw = fluid_pair(j, dx, dz, r2, d)
+            return (pax + px, paz + pz, oax + ox, oaz + oz, dr + drc, max(mu, cv), mxx - vfw * dx * dx,
+                    mxz - vfw * dx * dz, mzz - vfw * dz * dz)
+
+        @nb.njit(inline="always", **OPTS)
+        def fluid_start():
+            return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+        @nb.njit(inline="always", **OPTS)
+        def fluid_finish(acc, vol_i, prm):
+            pax, paz, oax, oaz, dr, mu, mxx, mxz, mzz = acc
+            det = mxx * mzz - mxz * mxz
+            if det < KGC_DET_MIN:  # a surface or isolated particle: left uncorrected
+                return pax + oax, paz + oaz, dr, mu
+            inv = 1.0 / det
+            return ((mzz * pax - mxz * paz) * inv + oax, (mxx * paz - mxz * pax) * inv + oaz, dr, mu)
+    else:
+        # kernel correction (Li & Liu 1996; thesis §3.3.4): the kernel renormalised by its Shepard
+        # sum Sᵢ = Σⱼ Vⱼ Wᵢⱼ (j = i included), applied to the pressure term
+        w0 = kw(0.0, 1.0)  # W(0, h) = w0/h² for these kernels' αD ∝ 1/h²
+
+        @nb.njit(inline="always", **OPTS)
+        def fluid_visit(acc, j, dx, dz, r2, d):
+            pax, paz, oax, oaz, dr, mu, sw = acc
+            px, pz, ox, oz, drc, cv, _ = fluid_pair(j, dx, dz, r2, d)
+            prm, vol = d[0], d[15]
+            return (pax + px, paz + pz, oax + ox, oaz + oz, dr + drc, max(mu, cv),
+                    sw + vol[j] * kw(math.sqrt(r2), prm.h))
+
+        @nb.njit(inline="always", **OPTS)
+        def fluid_start():
+            return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+        @nb.njit(inline="always", **OPTS)
+        def fluid_finish(acc, vol_i, prm):
+            pax, paz, oax, oaz, dr, mu, sw = acc
+            sw += vol_i * w0 / (prm.h * prm.h)
+            return pax / sw + oax, paz / sw + oaz, dr, mu
 
     fluid_walk = neighbour_walk(fluid_visit, not boundary_in_sums)
 
@@ -198,7 +264,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         dvx = vxi - vxj
         dvz = vzi - vzj
         z6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # the wall's side of a Riemann problem: first order
-        px, pz, drc = flux_pair(prm, dx, dz, r2, fw, rhoi, rho[j], pri, pr2[j], vxi, vzi, vxj, vzj, vol[j], z6, z6)
+        px, pz, drc = flux_pair(prm, dx, dz, r2, fw, rhoi, rho[j], pri, pr2[j], ci, cs[j], vxi, vzi, vxj, vzj,
+                                vol[j], z6, z6)
         dr += drc
         vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rho[j], ci, cs[j])
         m = prm.mass
@@ -231,8 +298,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
                     gi = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
                 d = (prm, vx[i], vz[i], rho[i], pr2[i], cs[i], ti[0], ti[1], ti[2], vx, vz, rho, kind,
                      pr2, cs, vol, txx, txz, tzz, gi, grad)
-                a_x, a_z, dr, mu = fluid_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start,
-                                              ncx, (0.0, 0.0, 0.0, 0.0), d)
+                a_x, a_z, dr, mu = fluid_finish(fluid_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind,
+                                                           cell_start, ncx, fluid_start(), d), vol[i], prm)
                 a_z -= prm.g
                 ax[i] = a_x
                 az[i] = a_z
@@ -357,6 +424,53 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
             else:
                 out[i] = _shepard(s0, m0)
 
+    # ---- XSPH velocity correction (Monaghan 1989): Σⱼ mⱼ (vⱼ − vᵢ) Wᵢⱼ / ρ̄ᵢⱼ over the fluid; a
+    # pass of its own, run only when the scheme has XSPH, so that the pair loop is unchanged
+    @nb.njit(inline="always", **OPTS)
+    def xsph_visit(acc, j, dx, dz, r2, d):
+        xs, zs = acc
+        prm, vxi, vzi, rhoi, vx, vz, rho = d
+        wr = prm.mass * kw(math.sqrt(r2), prm.h) * 2.0 / (rhoi + rho[j])
+        return xs + (vx[j] - vxi) * wr, zs + (vz[j] - vzi) * wr
+
+    xsph_walk = neighbour_walk(xsph_visit, True)
+
+    @nb.njit(parallel=True, **OPTS)
+    def xsph_pass(prm, x, z, vx, vz, rho, kind, cell_start, keys, ncx, xsx, xsz):
+        """XSPH correction [m/s] of every fluid particle into (xsx, xsz) (0 for the boundary)."""
+        for i in nb.prange(x.size):
+            if kind[i] != FLUID:
+                xsx[i] = xsz[i] = 0.0
+                continue
+            key = np.int64(keys[i])
+            cz = key // ncx
+            cx = key - cz * ncx
+            xsx[i], xsz[i] = xsph_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx, (0.0, 0.0),
+                                       (prm, vx[i], vz[i], rho[i], vx, vz, rho))
+
+    # ---- vorticity (eq 3-30): ω = ∂u/∂z − ∂w/∂x ≈ Σⱼ Vⱼ [(uⱼ − uᵢ) ∂ᵢW/∂z − (wⱼ − wᵢ) ∂ᵢW/∂x],
+    # over the fluid; negative for a counter-clockwise turn in the x–z plane (the thesis' sign)
+    @nb.njit(inline="always", **OPTS)
+    def vort_visit(acc, j, dx, dz, r2, d):
+        prm, vxi, vzi, vx, vz, vol = d
+        fw = kf(math.sqrt(r2), prm.h) * vol[j]
+        return acc + ((vx[j] - vxi) * dz - (vz[j] - vzi) * dx) * fw
+
+    vort_walk = neighbour_walk(vort_visit, True)
+
+    @nb.njit(parallel=True, **OPTS)
+    def vorticity(prm, x, z, vx, vz, kind, vol, cell_start, keys, ncx, out):
+        """Vorticity [1/s] of every fluid particle into ``out`` (0 for boundary particles)."""
+        for i in nb.prange(x.size):
+            if kind[i] != FLUID:
+                out[i] = 0.0
+                continue
+            key = np.int64(keys[i])
+            cz = key // ncx
+            cx = key - cz * ncx
+            out[i] = vort_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx, 0.0,
+                               (prm, vx[i], vz[i], vx, vz, vol))
+
     # ---- fluid fraction at a point
     @nb.njit(inline="always", **OPTS)
     def fraction_visit(acc, j, dx, dz, r2, d):
@@ -468,6 +582,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
     loops.sps_pass = sps_pass
     loops.gradient_pass = gradient_pass
     loops.filter_pass = filter_pass
+    loops.vorticity = vorticity
+    loops.xsph_pass = xsph_pass
     loops.uses_gradients = use_grad
     loops.mdbc_pass = mdbc_pass
     loops.interpolate_linear = interpolate_linear

@@ -42,6 +42,8 @@ class Rates:
     ax: np.ndarray
     az: np.ndarray
     drho: np.ndarray
+    xsx: np.ndarray     # XSPH velocity correction Σ mⱼ(vⱼ − vᵢ)Wᵢⱼ/ρ̄ᵢⱼ [m/s] (size 1 when off)
+    xsz: np.ndarray
     a2max: float = 0.0
     dt_cv: float = math.inf
 
@@ -64,7 +66,7 @@ class Model:
         sch, fl, res = case.scheme, case.fluid, case.resolution
         self.boundary = boundaries.get(sch)
         self.loops = loops.build(sch.kernel, sch.viscosity, sch.density_diffusion, sch.riemann,
-                                 self.boundary.in_sums)
+                                 self.boundary.in_sums, sch.kernel_correction)
         self.c0 = speed_of_sound(case)
         b = eos.tait_b(fl.rho0, self.c0, fl.gamma)
         built = geometry.build_particles(case, self.loops.support, b)
@@ -125,7 +127,9 @@ class Model:
                              max(z1, p.z.max()), self.loops.support * self.params.h)
         self.cells = CellList(grid, p.n)
         n = p.n
-        self.rates = Rates(np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(n, dtype))
+        nx = n if self.case.scheme.xsph > 0.0 else 1
+        self.rates = Rates(np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(nx, dtype),
+                           np.zeros(nx, dtype))
         self.pr2 = np.zeros(n, dtype)   # p/ρ² [Pa·m⁶/kg²]
         self.cs = np.zeros(n, dtype)    # sound speed [m/s]
         self.vol = np.zeros(n, dtype)   # m/ρ [m²]
@@ -190,6 +194,9 @@ class Model:
         r.a2max, r.dt_cv = self.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.pr2,
                                                self.cs, self.vol, txx, txz, tzz, self.grad, c.cell_start,
                                                keys, c.grid.ncx, r.ax, r.az, r.drho)
+        if self.case.scheme.xsph > 0.0:
+            self.loops.xsph_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys, c.grid.ncx,
+                                 r.xsx, r.xsz)
         r.a2max = max(r.a2max, self.boundary.after_interact(self))
         self.evaluations += 1
         return r
@@ -221,6 +228,16 @@ class Model:
             loops.pressure_field(self.params, self.particles.rho, self._p)
             self._p_fresh = True
         return self._p
+
+    def vorticity(self) -> np.ndarray:
+        """Every particle's vorticity [1/s] (eq 3-30; 0 for boundary particles) in the current
+        order, as of a refresh (done here if needed)."""
+        self.refresh()
+        p, c = self.particles, self.cells
+        out = np.empty(p.n, p.f.dtype)
+        self.loops.vorticity(self.params, p.x, p.z, p.vx, p.vz, p.kind, self.vol, c.cell_start,
+                             self.keys_sorted, c.grid.ncx, out)
+        return out
 
     def interpolate(self, px: np.ndarray, pz: np.ndarray, fields) -> dict[str, np.ndarray]:
         """Kernel interpolates at the points (px, pz) [m] of the fields named (``INTERPOLATED``);
@@ -269,9 +286,19 @@ class Model:
         p = self.particles
         integrators.move_boards(p.f, p.kind, p.body, *m)
 
-    def positions_updated(self, t: float) -> None:
-        """After the integrator has moved the fluid to time t [s]: put the boards there, then
-        keep every fluid particle out of the solids (``engine.guard``, if the scheme has it)."""
+    def positions_updated(self, t: float, dt: float = 0.0) -> None:
+        """After the integrator has moved the fluid to time t [s] by a step dt [s]: the XSPH
+        shift (if the scheme has it), the boards put there, then every fluid particle kept out
+        of the solids (``engine.guard``, if the scheme has it)."""
+        eps = self.case.scheme.xsph
+        if eps > 0.0 and dt > 0.0:
+            # XSPH (Monaghan 1989): particles move with v + ε Σ mⱼ(vⱼ − vᵢ)Wᵢⱼ/ρ̄ᵢⱼ; the correction
+            # of the step's last evaluation, over the step (the corrector's, for the two-stage
+            # schemes: their x moves with the half-step velocity too)
+            p, r = self.particles, self.rates
+            fl = p.kind == FLUID
+            p.x[fl] += (eps * dt) * r.xsx[fl]
+            p.z[fl] += (eps * dt) * r.xsz[fl]
         self.move_boards(t)
         if self.guard is not None:
             self.guard(self.particles, self.board_motion)

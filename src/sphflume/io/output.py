@@ -28,9 +28,10 @@ class VtkWriter:
         if frames is not None:
             self._write_pvd()  # resuming: the collection lists only the checkpoint's frames
 
-    def write(self, t: float, particles, pressure: np.ndarray) -> Path:
+    def write(self, t: float, particles, pressure: np.ndarray, extra: dict | None = None) -> Path:
         """Write one frame at time ``t`` [s]: position, velocity, density, pressure [Pa] (given
-        per particle in the particles' current order), type, id."""
+        per particle in the particles' current order), type, id, and the scalar fields of
+        ``extra`` (name → array in the same order; e.g. vorticity [1/s])."""
         p = particles
         order = np.argsort(p.pid, kind="stable")  # frames in the case's particle order
         x = np.ascontiguousarray(p.x[order], np.float64)
@@ -47,6 +48,7 @@ class VtkWriter:
             "pressure": np.ascontiguousarray(pressure),
             "type": np.ascontiguousarray(p.kind[order]),
             "id": np.ascontiguousarray(p.pid[order]),
+            **{k: np.ascontiguousarray(v[order], np.float64) for k, v in (extra or {}).items()},
         })
         self.frames.append((t, name + ".vtu"))
         self._write_pvd()

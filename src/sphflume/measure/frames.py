@@ -6,10 +6,12 @@ from sphflume.measure.base import Measurement
 
 
 class Frames(Measurement):
-    """``particles_NNNN.vtu`` + ``particles.pvd``. When the run stops, the state it reached is
+    """``particles_NNNN.vtu`` + ``particles.pvd`` (position, velocity, density, pressure, type,
+    id and the vorticity, eq 3-30). When the run stops, the state it reached is
     written as a last frame if it went unstable, or if it completed more than half an interval
     after the last frame."""
     name = "frames"
+    needs_refresh = True  # the vorticity sums over neighbours: the cell list must be current
 
     @classmethod
     def wanted(cls, case):
@@ -25,7 +27,7 @@ class Frames(Measurement):
         return self.writer.frames
 
     def sample(self, model, t: float) -> None:
-        self.writer.write(t, model.particles, model.pressure())
+        self.writer.write(t, model.particles, model.pressure(), {"vorticity": model.vorticity()})
 
     def close(self, model, t, status) -> None:
         last = self.writer.frames[-1][0] if self.writer.frames else -float("inf")

@@ -8,8 +8,8 @@ most diffusive; 2 is superbee), so that smooth flow is second order and a jump f
 
     φ_L = φᵢ + ½ B(∇φᵢ·(xⱼ − xᵢ), φⱼ − φᵢ),   φ_R = φⱼ − ½ B(∇φⱼ·(xⱼ − xᵢ), φⱼ − φᵢ)
 
-for ρ and the normal velocity U = v·e; p and c follow from ρ by the Tait EoS (eq 3-31). The
-star state is the acoustic (linearised) solution, exact to O(Δρ/ρ)² for a weakly compressible
+for ρ and the normal velocity U = v·e; p and c follow from ρ by the Tait EoS (eq 3-31),
+expanded to second order about each particle's state over the half pair. The star state is the acoustic (linearised) solution, exact to O(Δρ/ρ)² for a weakly compressible
 liquid, with impedances Z = ρc:
 
     p* = (Z_L p_R + Z_R p_L + Z_L Z_R (U_L − U_R)) / (Z_L + Z_R)
@@ -20,8 +20,6 @@ The (U_L − U_R) and (p_L − p_R) terms are the solver's own viscosity and den
 no artificial viscosity is used with it (SPHysics refuses the pair).
 """
 import math
-
-from sphflume.physics.eos import pressure, sound_speed_at_pressure
 
 USES_GRADIENTS = True
 
@@ -36,20 +34,18 @@ def limited(a, b, beta):
     return m if a > 0.0 else -m
 
 
-def star_state(rho_l, u_l, rho_r, u_r, rho0, b, gamma, c0):
+def star_state(rho_l, u_l, p_l, c_l, rho_r, u_r, p_r, c_r):
     """(p* [Pa], U* [m/s]) of the acoustic Riemann problem between the left and right states
-    (density [kg/m³], normal velocity [m/s]); Tait EoS for p and c."""
-    p_l = pressure(rho_l, rho0, b, gamma)
-    p_r = pressure(rho_r, rho0, b, gamma)
-    z_l = rho_l * sound_speed_at_pressure(p_l, rho_l, rho0, c0, b)
-    z_r = rho_r * sound_speed_at_pressure(p_r, rho_r, rho0, c0, b)
+    (density [kg/m³], normal velocity [m/s], pressure [Pa], sound speed [m/s])."""
+    z_l = rho_l * c_l
+    z_r = rho_r * c_r
     inv = 1.0 / (z_l + z_r)
     p_star = (z_l * p_r + z_r * p_l + z_l * z_r * (u_l - u_r)) * inv
     u_star = (z_l * u_l + z_r * u_r + p_l - p_r) * inv
     return p_star, u_star
 
 
-def pair(prm, dx, dz, r2, fw, rho_i, rho_j, pr2_i, pr2_j, vx_i, vz_i, vx_j, vz_j, vol_j, g_i, g_j):
+def pair(prm, dx, dz, r2, fw, rho_i, rho_j, pr2_i, pr2_j, c_i, c_j, vx_i, vz_i, vx_j, vz_j, vol_j, g_i, g_j):
     """(aₓ, a_z) of i per unit mⱼ [m/s²/kg] and j's share of dρᵢ/dt [kg/m³/s]."""
     r = math.sqrt(r2)
     ex = -dx / r
@@ -68,7 +64,16 @@ def pair(prm, dx, dz, r2, fw, rho_i, rho_j, pr2_i, pr2_j, vx_i, vz_i, vx_j, vz_j
     rho_r = rho_j - 0.5 * limited(drho_j, jump_rho, beta)
     u_l = u_i + 0.5 * limited(du_i, jump_u, beta)
     u_r = u_j - 0.5 * limited(du_j, jump_u, beta)
-    p_star, u_star = star_state(rho_l, u_l, rho_r, u_r, prm.rho0, prm.b, prm.gamma, prm.c0)
+    # p and c of the reconstructed states: the Tait EoS expanded about each particle's own state
+    # to second order, p(ρᵢ + δ) = pᵢ + cᵢ²δ (1 + (γ − 1)δ/(2ρᵢ)) since d(c²)/dρ = (γ − 1)c²/ρ,
+    # and c_L = cᵢ: exact to O(δ/ρ)³ (δ/ρ ≲ 1e-4 over half a pair), without the two
+    # transcendental calls per side the full law would cost per pair
+    gm = 0.5 * (prm.gamma - 1.0)
+    d_l = rho_l - rho_i
+    d_r = rho_r - rho_j
+    p_l = pr2_i * rho_i * rho_i + c_i * c_i * d_l * (1.0 + gm * d_l / rho_i)
+    p_r = pr2_j * rho_j * rho_j + c_j * c_j * d_r * (1.0 + gm * d_r / rho_j)
+    p_star, u_star = star_state(rho_l, u_l, p_l, c_i, rho_r, u_r, p_r, c_j)
     s = -2.0 * p_star / (rho_i * rho_j) * fw
     # (vᵢ − v*)·∇ᵢW: ∇ᵢW = fw (dx, dz) = −fw r e, so only the normal components count
     dr = -2.0 * rho_i * vol_j * (u_i - u_star) * fw * r

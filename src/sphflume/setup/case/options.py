@@ -37,12 +37,17 @@ OPTIONS = [
     Option("boundary", "dbc", "dynamic boundary particles: they obey continuity, ρ ≥ ρ0 (default)", "Crespo et al. 2007", "iBC = 2 (Dalrymple)"),
     Option("boundary", "mdbc", "boundary density extrapolated from a ghost node mirrored in the wall; wall_velocity free_slip / no_slip / wall", "English et al. 2021", "—"),
     Option("boundary", "repulsive", "walls push with R(ψ) = 0.01c²/h (1 − q)/√q scaled by depth and approach speed; wall particles out of the sums", "Monaghan & Kos 1999", "iBC = 1 (Monaghan)"),
+    Option("kernel_correction", "none", "the pressure term with the plain kernel gradient (default)", "—", "i_kernelcorrection = 0"),
+    Option("kernel_correction", "kernel", "pressure term's ∇W divided by the Shepard sum Σ VⱼWᵢⱼ (zeroth order)", "Li & Liu 1996", "i_kernelcorrection = 1"),
+    Option("kernel_correction", "gradient", "pressure term's ∇W corrected by Mᵢ⁻¹, Mᵢ = Σ Vⱼ(xⱼ − xᵢ)⊗∇W (exact for linear fields)", "Bonet & Lok 1999", "i_kernelcorrection = 2"),
+    Option("xsph", "ε > 0", "particles move with v + ε Σ mⱼ(vⱼ − vᵢ)Wᵢⱼ/ρ̄ᵢⱼ (0: off, default)", "Monaghan 1989", "eps (XSPH, 0.5)"),
     Option("no_penetration", "true", "a fluid particle a step carries behind a wall is put back on it (engine/guard.py; counted in run.json)", "sphflume", "—"),
     Option("precision", "float32", "particle fields in single precision (half the memory); float64 default", "—", "(compile-time kind)"),
 ]
 
 #: The keys whose every accepted value must be listed above (the test compares with the schema).
-CHOICE_KEYS = ("kernel", "integrator", "viscosity", "density_diffusion", "riemann", "density_filter", "boundary")
+CHOICE_KEYS = ("kernel", "integrator", "viscosity", "density_diffusion", "riemann", "density_filter", "boundary",
+               "kernel_correction")
 
 
 def markdown() -> str:

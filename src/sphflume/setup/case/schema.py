@@ -184,6 +184,11 @@ class Scheme(_Strict):
         "none", description="density filter every filter_every steps (thesis §3.3.3): Shepard (zeroth "
         "order) or MLS (first order, Colagrossi & Landrini 2003)")
     filter_every: int = Field(30, ge=1, description="steps between two density filter passes")
+    kernel_correction: Literal["none", "kernel", "gradient"] = Field(
+        "none", description="correction of the pressure term's kernel gradient (thesis §3.3.4): 'kernel' "
+        "(renormalised by Σ VW; Li & Liu 1996) or 'gradient' (Mᵢ⁻¹∇W; Bonet & Lok 1999)")
+    xsph: float = Field(0.0, ge=0, le=1, description="XSPH ε (Monaghan 1989): particles move with "
+                        "v + ε Σ mⱼ(vⱼ − vᵢ)Wᵢⱼ/ρ̄ᵢⱼ; 0 (default) off, SPHysics uses 0.5")
     smagorinsky: float = Field(0.12, gt=0, description="SPS Smagorinsky constant Cs")
     blending: float = Field(0.0066, ge=0, description="SPS blending constant CI")
     cfl: float = Field(0.2, gt=0, le=1, description="CFL number ζ (eq 3-23)")

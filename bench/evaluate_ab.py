@@ -1,0 +1,41 @@
+"""Time one force evaluation (``Model.evaluate``: sort, EoS, wall state, pair loop) on the
+benchmark case: the median of repeats, as one JSON line. Run with PYTHONPATH pointing at two
+source trees, alternately, to compare them in one sitting (issue 13: the options off cost
+nothing):
+
+    PYTHONPATH=/tmp/old/src python bench/evaluate_ab.py --label old
+    PYTHONPATH=src python bench/evaluate_ab.py --label new
+"""
+import argparse
+import json
+import time
+
+import numpy as np
+
+import sphflume
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--dp", type=float, default=0.005)
+ap.add_argument("--threads", type=int, default=2)
+ap.add_argument("--repeats", type=int, default=40)
+ap.add_argument("--label", default="")
+ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+a = ap.parse_args()
+over = {"resolution.dx": a.dp}
+for item in a.set:
+    k, v = item.split("=", 1)
+    over[k] = v
+case = sphflume.load_case("dambreak_val2d", over)
+sim = sphflume.Simulation(case, overwrite=True, out_dir="/tmp/evab", threads=a.threads, write_vtk=False,
+                          progress=False)
+m = sim.model
+for _ in range(10):  # compile, and let the column start moving
+    m.advance(0.0)
+T = []
+for _ in range(a.repeats):
+    t0 = time.perf_counter()
+    m.evaluate()
+    T.append(time.perf_counter() - t0)
+print(json.dumps({"label": a.label, "particles": m.particles.n, "threads": a.threads,
+                  "evaluate_ms_median": round(1e3 * float(np.median(T)), 3),
+                  "evaluate_ms_p10": round(1e3 * float(np.percentile(T, 10)), 3), "set": a.set}))
