@@ -136,7 +136,9 @@ def test_every_scheme_choice_is_documented_and_the_page_is_current():
     listed = {(o.key, o.value) for o in OPTIONS}
     for key in CHOICE_KEYS:
         ann = Scheme.model_fields[key].annotation
-        values = boundaries.names() if key == "boundary" else typing.get_args(ann)
+        # the built-in treatments (a test module registers one of its own)
+        values = ([n for n, cls in boundaries.TREATMENTS.items() if cls.__module__.startswith("sphflume.")]
+                  if key == "boundary" else typing.get_args(ann))
         missing = [v for v in values if (key, v) not in listed]
         assert not missing, (key, missing)
     page = Path(__file__).resolve().parents[1] / "docs" / "options.md"
