@@ -101,6 +101,8 @@ OPTIONS = {
     "shepard": (dict(density_filter="shepard", density_diffusion="none"), None, 0.01),
     "mls": (dict(density_filter="mls", density_diffusion="none"), None, 0.01),
     "xsph": (dict(xsph=0.5), None, 0.01),
+    "shifting": (dict(shifting=2.0), None, 0.01),
+    "kernel_gradient_correction": (dict(kernel_correction="gradient"), None, 0.01),
 }
 #: options whose bottom pressure the issue bounds at 2 % (issue 13: Riemann and each filter)
 TIGHT = {"riemann", "shepard", "mls"}

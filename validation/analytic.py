@@ -72,6 +72,8 @@ STOKER_OPTIONS = {
                                         density_diffusion="none"), None),
     "boundary repulsive": (dict(integrator="verlet", alpha=0.02, boundary="repulsive"), None),
     "xsph ε = 0.5": (dict(integrator="verlet", alpha=0.02, xsph=0.5), None),
+    "shifting A = 2": (dict(integrator="verlet", alpha=0.02, shifting=2.0), None),
+    "kernel_correction gradient": (dict(integrator="verlet", alpha=0.02, kernel_correction="gradient"), None),
 }
 
 
@@ -87,6 +89,7 @@ HYDRO_OPTIONS = {
     "filter mls / 30": (dict(density_filter="mls", density_diffusion="none"), None),
     "boundary repulsive": (dict(boundary="repulsive"), None),
     "xsph ε = 0.5": (dict(xsph=0.5), None),
+    "shifting A = 2": (dict(shifting=2.0), None),
 }
 
 

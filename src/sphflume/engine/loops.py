@@ -448,6 +448,32 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
             xsx[i], xsz[i] = xsph_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx, (0.0, 0.0),
                                        (prm, vx[i], vz[i], rho[i], vx, vz, rho))
 
+    # ---- particle shifting (Lind et al. 2012; Skillen et al. 2013, as DualSPHysics): the
+    # concentration gradient ∇Cᵢ = Σⱼ Vⱼ ∇ᵢWᵢⱼ and the divergence of position
+    # ∇·rᵢ = −Σⱼ Vⱼ xᵢⱼ·∇ᵢWᵢⱼ (2 inside the water, about 1 at the free surface), over the
+    # particles in the sums
+    @nb.njit(inline="always", **OPTS)
+    def shift_visit(acc, j, dx, dz, r2, d):
+        gx, gz, dv = acc
+        prm, vol = d
+        vfw = kf(math.sqrt(r2), prm.h) * vol[j]
+        return gx + vfw * dx, gz + vfw * dz, dv - vfw * r2
+
+    shift_walk = neighbour_walk(shift_visit, not boundary_in_sums)
+
+    @nb.njit(parallel=True, **OPTS)
+    def shift_pass(prm, x, z, kind, vol, cell_start, keys, ncx, gcx, gcz, divr):
+        """∇C [1/m] and ∇·r [-] of every fluid particle (0 for the boundary)."""
+        for i in nb.prange(x.size):
+            if kind[i] != FLUID:
+                gcx[i] = gcz[i] = divr[i] = 0.0
+                continue
+            key = np.int64(keys[i])
+            cz = key // ncx
+            cx = key - cz * ncx
+            gcx[i], gcz[i], divr[i] = shift_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx,
+                                                 (0.0, 0.0, 0.0), (prm, vol))
+
     # ---- vorticity (eq 3-30): ω = ∂u/∂z − ∂w/∂x ≈ Σⱼ Vⱼ [(uⱼ − uᵢ) ∂ᵢW/∂z − (wⱼ − wᵢ) ∂ᵢW/∂x],
     # over the fluid; negative for a counter-clockwise turn in the x–z plane (the thesis' sign)
     @nb.njit(inline="always", **OPTS)
@@ -584,6 +610,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
     loops.filter_pass = filter_pass
     loops.vorticity = vorticity
     loops.xsph_pass = xsph_pass
+    loops.shift_pass = shift_pass
     loops.uses_gradients = use_grad
     loops.mdbc_pass = mdbc_pass
     loops.interpolate_linear = interpolate_linear

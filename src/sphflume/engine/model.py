@@ -25,10 +25,12 @@ from sphflume.engine.damping import DampingZones
 from sphflume.engine.neighbours import CellList, Grid, gather
 from sphflume.engine.particles import FIXED, FLUID, ParticleSet
 from sphflume.engine.watch import Watch
-from sphflume.physics import eos, filters, timestep
+from sphflume.physics import eos, filters, shifting, timestep
 from sphflume.physics.mdbc import WET_MIN
 from sphflume.setup import geometry, walls, wavemakers
 from sphflume.setup.case import Case, CaseError
+
+_displacement = numba.njit(cache=True)(shifting.displacement)
 
 #: Fields ``Model.interpolate`` can compute at points.
 #: fraction: Σ Vⱼ Wⱼ over the fluid (1 inside the water, ½ at the surface) [-];
@@ -56,6 +58,16 @@ def speed_of_sound(case: Case) -> float:
         raise CaseError(case.source, "eos.coef_sound", "needs gravity > 0 (c0 = coef·√(gH)); give eos.c0 instead")
     depth = case.eos.depth if case.eos.depth is not None else geometry.fluid_depth(case)
     return case.eos.coef_sound * math.sqrt(case.fluid.gravity * depth)
+
+
+@numba.njit(parallel=True, cache=True)
+def _shift_all(x, z, vx, vz, kind, sh, a_coef, h, dt, div_min):
+    """Move every fluid particle by its shifting displacement (``physics.shifting``)."""
+    for i in numba.prange(x.size):
+        if kind[i] == FLUID:
+            dx, dz = _displacement(a_coef, h, vx[i], vz[i], dt, sh[0, i], sh[1, i], sh[2, i], div_min)
+            x[i] += dx
+            z[i] += dz
 
 
 class Model:
@@ -139,6 +151,8 @@ class Model:
         # corrected gradients of ρ, u, w (Riemann solver's reconstruction), recomputed every evaluation
         self.grad = np.zeros((6, n if self.loops.uses_gradients else 1), dtype)
         self.keys_sorted = np.empty(n, np.uint32)
+        # particle shifting: ∇C (x, z) and ∇·r of the last evaluation
+        self._shift = np.zeros((3, n if self.case.scheme.shifting > 0.0 else 1), dtype)
         self._rho_filtered = np.zeros(n if self.filter_method else 1, dtype)
 
     def load_frame(self, x, z, vx, vz, rho, kind, mass: float) -> None:
@@ -194,6 +208,9 @@ class Model:
         r.a2max, r.dt_cv = self.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.pr2,
                                                self.cs, self.vol, txx, txz, tzz, self.grad, c.cell_start,
                                                keys, c.grid.ncx, r.ax, r.az, r.drho)
+        if self.case.scheme.shifting > 0.0:
+            self.loops.shift_pass(prm, p.x, p.z, p.kind, self.vol, c.cell_start, keys, c.grid.ncx,
+                                  self._shift[0], self._shift[1], self._shift[2])
         if self.case.scheme.xsph > 0.0:
             self.loops.xsph_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys, c.grid.ncx,
                                  r.xsx, r.xsz)
@@ -299,6 +316,11 @@ class Model:
             fl = p.kind == FLUID
             p.x[fl] += (eps * dt) * r.xsx[fl]
             p.z[fl] += (eps * dt) * r.xsz[fl]
+        a_coef = self.case.scheme.shifting
+        if a_coef > 0.0 and dt > 0.0:
+            p = self.particles
+            _shift_all(p.x, p.z, p.vx, p.vz, p.kind, self._shift, a_coef, self.params.h, dt,
+                       self.case.scheme.shifting_surface)
         self.move_boards(t)
         if self.guard is not None:
             self.guard(self.particles, self.board_motion)

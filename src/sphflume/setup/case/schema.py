@@ -189,6 +189,11 @@ class Scheme(_Strict):
         "(renormalised by Σ VW; Li & Liu 1996) or 'gradient' (Mᵢ⁻¹∇W; Bonet & Lok 1999)")
     xsph: float = Field(0.0, ge=0, le=1, description="XSPH ε (Monaghan 1989): particles move with "
                         "v + ε Σ mⱼ(vⱼ − vᵢ)Wᵢⱼ/ρ̄ᵢⱼ; 0 (default) off, SPHysics uses 0.5")
+    shifting: float = Field(0.0, ge=0, le=10, description="particle shifting coefficient A (Lind et al. 2012, "
+                            "DualSPHysics' form): δr = −A h |v| Δt ∇C after each step; 0 (default) off, "
+                            "DualSPHysics uses 2")
+    shifting_surface: float = Field(1.5, gt=0, lt=2, description="shifting: ∇·r below which a particle is at "
+                                    "the free surface and not shifted (2 inside the water in 2D)")
     smagorinsky: float = Field(0.12, gt=0, description="SPS Smagorinsky constant Cs")
     blending: float = Field(0.0066, ge=0, description="SPS blending constant CI")
     cfl: float = Field(0.2, gt=0, le=1, description="CFL number ζ (eq 3-23)")
