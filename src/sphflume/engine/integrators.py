@@ -168,7 +168,27 @@ def move_boards(f, kind, body, disp_x, disp_z, vel_x, vel_z, theta, omega, hinge
             f[VZ, i] = vel_z[b] + omega[b] * rx
 
 
-class Verlet:
+def _first_stage(model, clip):
+    """Evaluate the rates at the step's start and choose the step: (rates, particles — sorted
+    by the evaluation —, step taken, CFL step [s], the boundary density floor [kg/m³])."""
+    model.evaluate()
+    dt_cfl = model.time_step()
+    dt = clip(dt_cfl) if clip else dt_cfl
+    return model.rates, model.particles, dt, dt_cfl, model.boundary.density_floor
+
+
+class _Counted:
+    """An integrator whose only state is the number of steps it has taken (checkpointed)."""
+    count = 0
+
+    def state(self) -> dict:
+        return {"count": self.count}
+
+    def restore(self, state: dict) -> None:
+        self.count = state["count"]
+
+
+class Verlet(_Counted):
     """Verlet scheme (Verlet 1967; eqs 3-15 … 3-22): one force evaluation per step, with
     an Euler step every ``euler_every`` steps to keep the two leapfrog chains together."""
     extra_fields = ("vx_prev", "vz_prev", "rho_prev")
@@ -197,11 +217,6 @@ class Verlet:
         model.positions_updated(t + dt, dt)
         return dt, dt_cfl
 
-    def state(self) -> dict:
-        return {"count": self.count}
-
-    def restore(self, state: dict) -> None:
-        self.count = state["count"]
 
 
 class Symplectic:
@@ -210,22 +225,18 @@ class Symplectic:
     extra_fields = ("x0", "z0", "vx0", "vz0", "rho0")
     evaluations_per_step = 2
     velocity_fields = ("vx", "vz")
+    _correct = staticmethod(_symplectic_correct)
 
     def init_state(self, p):
         _check_layout(self, p)
 
     def step(self, model, t: float, clip=None) -> tuple[float, float]:
         """Advance from t [s]; returns (the step taken, the CFL step) [s]."""
-        r = model.rates
-        model.evaluate()
-        dt_cfl = model.time_step()
-        dt = clip(dt_cfl) if clip else dt_cfl
-        floor = model.boundary.density_floor
-        p = model.particles  # after the sort: the arrays are the reordered ones
+        r, p, dt, dt_cfl, floor = _first_stage(model, clip)
         _symplectic_predict(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)
         model.move_boards(t + 0.5 * dt)  # the guard acts once a step, at its end (half its cost)
         model.evaluate()
-        _symplectic_correct(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)
+        self._correct(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)
         model.positions_updated(t + dt, dt)
         return dt, dt_cfl
 
@@ -236,40 +247,15 @@ class Symplectic:
         pass
 
 
-class PredictorCorrector:
+class PredictorCorrector(Symplectic):
     """Predictor–corrector (Monaghan 1989; SPHysics' default), second order, two force
-    evaluations per step: every field to the half step with the rates at n, rates there, then
-    φⁿ⁺¹ = φⁿ + Δt Fⁿ⁺½ (positions with the half-step velocity)."""
-    extra_fields = ("x0", "z0", "vx0", "vz0", "rho0")
-    evaluations_per_step = 2
-    velocity_fields = ("vx", "vz")
-
-    def init_state(self, p):
-        _check_layout(self, p)
-
-    def step(self, model, t: float, clip=None) -> tuple[float, float]:
-        """Advance from t [s]; returns (the step taken, the CFL step) [s]."""
-        r = model.rates
-        model.evaluate()
-        dt_cfl = model.time_step()
-        dt = clip(dt_cfl) if clip else dt_cfl
-        floor = model.boundary.density_floor
-        p = model.particles
-        _symplectic_predict(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)  # the same half step
-        model.move_boards(t + 0.5 * dt)
-        model.evaluate()
-        _midpoint_correct(p.f, p.kind, r.ax, r.az, r.drho, dt, floor)
-        model.positions_updated(t + dt, dt)
-        return dt, dt_cfl
-
-    def state(self) -> dict:
-        return {}
-
-    def restore(self, state: dict) -> None:
-        pass
+    evaluations per step: every field to the half step with the rates at n (the symplectic
+    scheme's predictor), rates there, then φⁿ⁺¹ = φⁿ + Δt Fⁿ⁺½ (positions with the half-step
+    velocity)."""
+    _correct = staticmethod(_midpoint_correct)
 
 
-class Beeman:
+class Beeman(_Counted):
     """Beeman's scheme (Beeman 1976; SPHysics' step_beeman), a predictor–corrector of third
     order in position and second in velocity that reuses the previous step's rates: two force
     evaluations per step, a⁻¹ kept per particle."""
@@ -286,12 +272,7 @@ class Beeman:
 
     def step(self, model, t: float, clip=None) -> tuple[float, float]:
         """Advance from t [s]; returns (the step taken, the CFL step) [s]."""
-        r = model.rates
-        model.evaluate()
-        dt_cfl = model.time_step()
-        dt = clip(dt_cfl) if clip else dt_cfl
-        floor = model.boundary.density_floor
-        p = model.particles
+        r, p, dt, dt_cfl, floor = _first_stage(model, clip)
         _beeman_predict(p.f, p.kind, r.ax, r.az, r.drho, dt, self.count == 0, floor)
         self.count += 1
         model.move_boards(t + dt)
@@ -300,11 +281,6 @@ class Beeman:
         model.positions_updated(t + dt, dt)
         return dt, dt_cfl
 
-    def state(self) -> dict:
-        return {"count": self.count}
-
-    def restore(self, state: dict) -> None:
-        self.count = state["count"]
 
 
 def _check_layout(integrator, p) -> None:

@@ -101,6 +101,14 @@ def neighbour_walk(visit, fluid_only: bool):
 
 
 @nb.njit(inline="always", **OPTS)
+def cell_of(keys, i, ncx):
+    """The cell (ix, iz) of particle i from its sorted cell key."""
+    key = np.int64(keys[i])
+    cz = key // ncx
+    return key - cz * ncx, cz
+
+
+@nb.njit(inline="always", **OPTS)
 def point_cell(px, pz, gx0, gz0, inv_cell, ncx, ncz):
     """The cell (ix, iz) of a point [m], kept R cells inside the grid (whose edge cells hold no
     particle), so that its walk never leaves the grid."""
@@ -284,9 +292,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         a2max = 0.0
         dtcv = np.inf
         for i in nb.prange(x.size):
-            key = np.int64(keys[i])
-            cz = key // ncx
-            cx = key - cz * ncx
+            cx, cz = cell_of(keys, i, ncx)
             if kind[i] == FLUID:
                 if use_sps:
                     ti = (txx[i], txz[i], tzz[i])
@@ -336,9 +342,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
                 if kind[i] != FLUID:
                     txx[i] = txz[i] = tzz[i] = 0.0
                     continue
-                key = np.int64(keys[i])
-                cz = key // ncx
-                cx = key - cz * ncx
+                cx, cz = cell_of(keys, i, ncx)
                 uxx, uxz, uzx, uzz = gradient_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start,
                                                    ncx, (0.0, 0.0, 0.0, 0.0), (prm, vx[i], vz[i], vx, vz, rho))
                 txx[i], txz[i], tzz[i] = stress(prm, rho[i], uxx, uxz, uzx, uzz)
@@ -371,9 +375,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
                     grad[k, i] = 0.0
                 if kind[i] != FLUID:
                     continue
-                key = np.int64(keys[i])
-                cz = key // ncx
-                cx = key - cz * ncx
+                cx, cz = cell_of(keys, i, ncx)
                 z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
                 mxx, mxz, mzz, rx, rz, ux, uz, wx, wz = grad_walk(
                     x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx, z9,
@@ -413,9 +415,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
             if kind[i] != FLUID:
                 out[i] = np.nan
                 continue
-            key = np.int64(keys[i])
-            cz = key // ncx
-            cx = key - cz * ncx
+            cx, cz = cell_of(keys, i, ncx)
             z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
             s0, s1, s2, s11, s12, s22, m0, m1, m2 = filter_walk(
                 x[i], z[i], cx, cz, -1, prm.r2max, x, z, kind, cell_start, ncx, z9, (prm, kind, vol, with_boundary))
@@ -442,9 +442,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
             if kind[i] != FLUID:
                 xsx[i] = xsz[i] = 0.0
                 continue
-            key = np.int64(keys[i])
-            cz = key // ncx
-            cx = key - cz * ncx
+            cx, cz = cell_of(keys, i, ncx)
             xsx[i], xsz[i] = xsph_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx, (0.0, 0.0),
                                        (prm, vx[i], vz[i], rho[i], vx, vz, rho))
 
@@ -468,9 +466,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
             if kind[i] != FLUID:
                 gcx[i] = gcz[i] = divr[i] = 0.0
                 continue
-            key = np.int64(keys[i])
-            cz = key // ncx
-            cx = key - cz * ncx
+            cx, cz = cell_of(keys, i, ncx)
             gcx[i], gcz[i], divr[i] = shift_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx,
                                                  (0.0, 0.0, 0.0), (prm, vol))
 
@@ -491,9 +487,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
             if kind[i] != FLUID:
                 out[i] = 0.0
                 continue
-            key = np.int64(keys[i])
-            cz = key // ncx
-            cx = key - cz * ncx
+            cx, cz = cell_of(keys, i, ncx)
             out[i] = vort_walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx, 0.0,
                                (prm, vx[i], vz[i], vx, vz, vol))
 
