@@ -21,7 +21,7 @@ def depth_inside(case, x, z):
     for s in case.solids:
         inside |= s.inside(x, z)
     d = np.full(x.size, np.inf)
-    for ax, az, bx, bz in o["piece"]:
+    for ax, az, bx, bz, *_ in o["piece"]:
         ex, ez = bx - ax, bz - az
         t = np.clip(((x - ax) * ex + (z - az) * ez) / (ex * ex + ez * ez), 0, 1)
         d = np.minimum(d, np.hypot(x - ax - t * ex, z - az - t * ez))

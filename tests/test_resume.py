@@ -201,3 +201,19 @@ def test_resume_of_a_folder_whose_file_was_cut_is_one_line(tmp_path, capsys):
     assert err.startswith("error: ") and "\n" not in err
     assert "gauges.csv" in err and "shorter than at the checkpoint" in err
     assert json.loads((tmp_path / "run" / "run.json").read_text())["status"] == "failed"
+
+
+def test_a_signal_swallowed_by_a_compiler_callback_still_stops_the_run(capfd):
+    # the signal handler raises Interrupted at once while setting up; if it lands inside a ctypes
+    # callback (llvmlite's object-cache notice during compilation), Python ignores the
+    # exception. It is then re-raised once setting up ends (raise_missed), with no traceback
+    # printed on the way (seen once in the suite: the run completed with exit 0 instead of 143)
+    import ctypes
+    from sphflume.simulation import Interrupted, _StopRequests
+    with _StopRequests() as stop:
+        cb = ctypes.CFUNCTYPE(None)(lambda: stop._handler(signal.SIGTERM, None))
+        cb()  # the exception dies in the callback
+        with pytest.raises(Interrupted) as err:
+            stop.raise_missed()
+    assert err.value.signum == signal.SIGTERM
+    assert "Traceback" not in capfd.readouterr().err

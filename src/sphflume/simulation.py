@@ -115,23 +115,40 @@ class _StopRequests:
     def __init__(self):
         self.defer = False
         self.signum: int | None = None
+        self.received: int | None = None  # the last signal raised at once (see ``raise_missed``)
         self._old = {}
 
     def _handler(self, signum, frame):
         if self.defer and self.signum is None:
             self.signum = signum
             return
+        self.received = signum
         raise Interrupted(signum)
+
+    def raise_missed(self) -> None:
+        """Raise a signal that was raised at once but swallowed on the way: one that landed in
+        a ctypes callback of the compiler (llvmlite's object-cache notice), whose exceptions
+        Python prints and ignores. Called once setting up is over."""
+        if self.received is not None:
+            raise Interrupted(self.received)
+
+    def _unraisable(self, info):
+        # an Interrupted swallowed by a callback: raise_missed re-raises it; no traceback printed
+        if not isinstance(info.exc_value, Interrupted):
+            self._old_hook(info)
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():  # handlers live in the main thread
             for sig in self.SIGNALS:
                 self._old[sig] = signal.signal(sig, self._handler)
+        self._old_hook = sys.unraisablehook
+        sys.unraisablehook = self._unraisable
         return self
 
     def __exit__(self, *exc):
         for sig, old in self._old.items():
             signal.signal(sig, old)
+        sys.unraisablehook = self._old_hook
         return False
 
 
@@ -330,6 +347,7 @@ class Simulation:
                     model.check(0.0, 0, math.inf)  # the initial state itself
                     self._sample_due(schedules)  # t = 0, which also compiles the measurements' loops
                 compile_s = time.perf_counter() - t_compile
+                stop.raise_missed()
                 self.sample_s = dict(resume[1]["sample_s"]) if resume else {}
                 status = "completed"
                 wall0 = last_checkpoint = time.perf_counter()
