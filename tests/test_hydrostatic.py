@@ -102,7 +102,7 @@ OPTIONS = {
     "mls": (dict(density_filter="mls", density_diffusion="none"), None, 0.01),
     "xsph": (dict(xsph=0.5), None, 0.01),
     "shifting": (dict(shifting=2.0), None, 0.01),
-    "kernel_gradient_correction": (dict(kernel_correction="gradient"), None, 0.01),
+    # (the kernel gradient correction: tests/test_kernel_correction.py, at the issue's 0.3 %)
 }
 #: options whose bottom pressure the issue bounds at 2 % (issue 13: Riemann and each filter)
 TIGHT = {"riemann", "shepard", "mls"}
