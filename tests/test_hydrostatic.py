@@ -85,27 +85,25 @@ OPTIONS = {
     "laminar+molteni": (dict(viscosity="laminar", density_diffusion="molteni"), None, 0.01),
     "laminar_sps+fourtakas": (dict(viscosity="laminar_sps", density_diffusion="fourtakas"), None, 0.01),
     "float32": (dict(precision="float32"), None, 0.01),
-    # SPHysics' other kernels, at the cubic spline's h rule. The quadratic, like the cubic spline,
-    # has no square-lattice equilibrium, and its gradient does not vanish at r = 0, so close
-    # pairs push hardest: the particles rearrange faster (peak 8.5 % of √(g d) in one sample,
-    # typically 5 %), with the pressure as hydrostatic as the others': 10 % for it
-    "quadratic": (dict(kernel="quadratic"), dict(coef_h=0.92), 0.10),
-    "gaussian": (dict(kernel="gaussian"), dict(coef_h=0.92), 0.05),
-    "predictor_corrector": (dict(integrator="predictor_corrector"), None, 0.01),
-    "beeman": (dict(integrator="beeman"), None, 0.01),
+    # SPHysics' other kernels, at the cubic spline's h rule, each with one of the new
+    # integrators (two options a run, to keep the suite's time). The quadratic, like the cubic
+    # spline, has no square-lattice equilibrium, and its gradient does not vanish at r = 0, so
+    # close pairs push hardest: the particles rearrange faster (peak 8.5 % of √(g d) in one
+    # sample, typically 5 %), with the pressure as hydrostatic as the others': 10 % for it
+    "quadratic+predictor_corrector": (dict(kernel="quadratic", integrator="predictor_corrector"),
+                                      dict(coef_h=0.92), 0.10),
+    "gaussian+beeman": (dict(kernel="gaussian", integrator="beeman"), dict(coef_h=0.92), 0.05),
     # the Riemann solver (β = 1.2, laminar viscosity, no δ-SPH: its defaults); the issue's bound
     # for it is 2 % on the bottom pressure, tighter than this test's 3 %, and is asserted below
     "riemann": (dict(riemann="parshikov", beta=1.2), None, 0.01),
     # the density filters every 30 steps, without δ-SPH (a filter is the older cure for the
-    # same noise)
-    "shepard": (dict(density_filter="shepard", density_diffusion="none"), None, 0.01),
-    "mls": (dict(density_filter="mls", density_diffusion="none"), None, 0.01),
-    "xsph": (dict(xsph=0.5), None, 0.01),
-    "shifting": (dict(shifting=2.0), None, 0.01),
+    # same noise), one with XSPH and one with shifting
+    "shepard+xsph": (dict(density_filter="shepard", density_diffusion="none", xsph=0.5), None, 0.01),
+    "mls+shifting": (dict(density_filter="mls", density_diffusion="none", shifting=2.0), None, 0.01),
     # (the kernel gradient correction: tests/test_kernel_correction.py, at the issue's 0.3 %)
 }
 #: options whose bottom pressure the issue bounds at 2 % (issue 13: Riemann and each filter)
-TIGHT = {"riemann", "shepard", "mls"}
+TIGHT = {"riemann", "shepard+xsph", "mls+shifting"}
 
 
 @pytest.mark.slow

@@ -46,10 +46,10 @@ def test_corrected_gradient_of_a_linear_field_is_exact_on_disordered_particles(t
 
 @pytest.mark.slow
 def test_gradient_correction_removes_the_hydrostatic_bias(tmp_out):
-    # the tank of test_hydrostatic (dx = 0.01, c0 = 20√(gd), 1.5 s, mean over the last second):
+    # the tank of test_hydrostatic (dx = 0.01, c0 = 20√(gd), 1 s, mean over t = 0.4…1 s):
     # uncorrected the bottom pressure sits +1.2 % above ρgd (the lattice moment and the start
     # density, validation/RESULTS.md); corrected it must be within 0.3 % (issue 13)
     from test_hydrostatic import _settle
-    s, _ = _settle(tmp_out, 0.5, 0.01, t_end=1.5, t_avg=0.5, kernel_correction="gradient")
+    s, _ = _settle(tmp_out, 0.5, 0.01, t_end=1.0, t_avg=0.4, kernel_correction="gradient")
     ratio = s[:, 0].mean() / (RHO * G * 0.5)
     assert abs(ratio - 1) < 0.003, ratio
