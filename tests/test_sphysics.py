@@ -155,3 +155,15 @@ def test_bad_sphysics_input_is_refused_with_file_and_reason(flume_run, tmp_path)
     inp.write_text("3 100 10 1 CX 0.1 0.5 0 0.3 0.02 0.02 DENSITY")
     with pytest.raises(SPHysicsError, match=r"property: 'DENSITY'"):
         Extraction.read(inp)
+
+
+def test_a_case_with_another_speed_of_sound_is_refused_with_the_one_that_fits(flume_run, tmp_path):
+    # the frames' pressures are the equation of state of their densities at the run's c0
+    # (10·√(g·0.3) = 17.16 m/s); a case at 12·√(g·0.3) would measure other pressures: refused,
+    # naming the c0 the file's pressures fit
+    from sphflume.setup.case import CaseError
+    case, run, root, frames, nbf, nb = flume_run
+    other = sphflume.load_case(CASE, {"time.end": 0.5, "scheme.boundary": "dbc", "eos.coef_sound": 12.0})
+    c0 = 10.0 * math.sqrt(9.81 * 0.3)
+    with pytest.raises(CaseError, match=rf"eos: .*fit c0 = {c0:.4g} m/s.*set eos.c0 = {c0:.4g}"):
+        sphysics(root / "sph", tmp_path / "c0", case=other)

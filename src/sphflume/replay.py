@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from sphflume import measure
+from sphflume.engine.loops import pressure_field
 from sphflume.engine.model import Model
 from sphflume.engine.particles import FLUID, ParticleSet
 from sphflume.io.folder import RunFolder
@@ -32,10 +33,10 @@ PRESSURE_MISFIT = 1e-3
 
 
 def _eos_check(case: Case, model: Model, cols: dict, fluid: np.ndarray, path) -> None:
-    from sphflume.physics.eos import pressure
-    rho, p = cols["rho"][fluid], cols["p"][fluid]
+    rho, p = np.ascontiguousarray(cols["rho"][fluid]), cols["p"][fluid]
     prm = model.params
-    mine = np.array([pressure(r, prm.rho0, prm.b, prm.gamma) for r in rho])
+    mine = np.empty_like(rho)
+    pressure_field(prm, rho, mine)
     scale = max(np.abs(p).max(), 1.0)
     misfit = np.abs(mine - p).max() / scale
     if misfit > PRESSURE_MISFIT:
