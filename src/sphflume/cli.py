@@ -98,10 +98,9 @@ def _parser() -> argparse.ArgumentParser:
     sp.add_argument("--nbf", type=int, help="of which fixed (default: matlabin's, else all)")
     sp.add_argument("--overwrite", action="store_true", help="clear the output folder if it holds another run")
     sp.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key of the case")
-    for q in (sp,):
-        q.add_argument("--resolution", help="the case's resolution variant")
-        q.add_argument("--scheme", help="the case's scheme variant")
-        q.add_argument("--domain", help="the case's domain variant")
+    sp.add_argument("--resolution", help="the case's resolution variant")
+    sp.add_argument("--scheme", help="the case's scheme variant")
+    sp.add_argument("--domain", help="the case's domain variant")
     return p
 
 
