@@ -45,7 +45,7 @@ class _Oscillator:
         self.evaluations = 0
         integrator.init_state(self.particles)
 
-    def evaluate(self):
+    def evaluate(self, final=True):
         p, r = self.particles, self.rates
         r.ax[:] = -OMEGA ** 2 * p.x
         r.az[:] = -OMEGA ** 2 * p.z

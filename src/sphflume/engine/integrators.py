@@ -169,9 +169,10 @@ def move_boards(f, kind, body, disp_x, disp_z, vel_x, vel_z, theta, omega, hinge
 
 
 def _first_stage(model, clip):
-    """Evaluate the rates at the step's start and choose the step: (rates, particles — sorted
-    by the evaluation —, step taken, CFL step [s], the boundary density floor [kg/m³])."""
-    model.evaluate()
+    """Evaluate the rates at the step's start (the first of two: no position corrections) and
+    choose the step: (rates, particles — sorted by the evaluation —, step taken, CFL step [s],
+    the boundary density floor [kg/m³])."""
+    model.evaluate(final=False)
     dt_cfl = model.time_step()
     dt = clip(dt_cfl) if clip else dt_cfl
     return model.rates, model.particles, dt, dt_cfl, model.boundary.density_floor

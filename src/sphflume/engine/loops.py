@@ -109,6 +109,12 @@ def cell_of(keys, i, ncx):
 
 
 @nb.njit(inline="always", **OPTS)
+def sym_solve(mxx, mxz, mzz, inv_det, bx, bz):
+    """M⁻¹ b for the symmetric 2 × 2 matrix M = [[mxx, mxz], [mxz, mzz]], given 1/det M."""
+    return (mzz * bx - mxz * bz) * inv_det, (mxx * bz - mxz * bx) * inv_det
+
+
+@nb.njit(inline="always", **OPTS)
 def point_cell(px, pz, gx0, gz0, inv_cell, ncx, ncz):
     """The cell (ix, iz) of a point [m], kept R cells inside the grid (whose edge cells hold no
     particle), so that its walk never leaves the grid."""
@@ -231,8 +237,8 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
             det = mxx * mzz - mxz * mxz
             if det < KGC_DET_MIN:  # a surface or isolated particle: left uncorrected
                 return pax + oax, paz + oaz, dr, mu
-            inv = 1.0 / det
-            return ((mzz * pax - mxz * paz) * inv + oax, (mxx * paz - mxz * pax) * inv + oaz, dr, mu)
+            cx, cz = sym_solve(mxx, mxz, mzz, 1.0 / det, pax, paz)
+            return cx + oax, cz + oaz, dr, mu
     else:
         # kernel correction (Li & Liu 1996; thesis §3.3.4): the kernel renormalised by its Shepard
         # sum Sᵢ = Σⱼ Vⱼ Wᵢⱼ (j = i included), applied to the pressure term
@@ -383,13 +389,10 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
                 det = mxx * mzz - mxz * mxz
                 if det < GRADIENT_DET_MIN:
                     continue
-                inv = 1.0 / det  # M symmetric: M⁻¹ = [[mzz, −mxz], [−mxz, mxx]]/det
-                grad[0, i] = (mzz * rx - mxz * rz) * inv
-                grad[1, i] = (mxx * rz - mxz * rx) * inv
-                grad[2, i] = (mzz * ux - mxz * uz) * inv
-                grad[3, i] = (mxx * uz - mxz * ux) * inv
-                grad[4, i] = (mzz * wx - mxz * wz) * inv
-                grad[5, i] = (mxx * wz - mxz * wx) * inv
+                inv = 1.0 / det
+                grad[0, i], grad[1, i] = sym_solve(mxx, mxz, mzz, inv, rx, rz)
+                grad[2, i], grad[3, i] = sym_solve(mxx, mxz, mzz, inv, ux, uz)
+                grad[4, i], grad[5, i] = sym_solve(mxx, mxz, mzz, inv, wx, wz)
 
     # ---- density filters (``physics.filters``): the moments of Shepard's and MLS's sums
     @nb.njit(inline="always", **OPTS)

@@ -173,7 +173,6 @@ class Model:
         self.integrator.init_state(self.particles)
         self.params = self.params._replace(mass=float(mass))
         self._allocate()
-        self.rates.ax[:n] = 0.0
         self.moved()
 
     # ------------------------------------------------------------------ evaluation
@@ -191,8 +190,10 @@ class Model:
         self.boundary.wall_state(self)
         self._p_fresh = False
 
-    def evaluate(self) -> Rates:
-        """Sort the particles by cell, then compute every particle's rates."""
+    def evaluate(self, final: bool = True) -> Rates:
+        """Sort the particles by cell, then compute every particle's rates. ``final``: the last
+        evaluation of the step, whose position corrections (shifting, XSPH) the step applies;
+        a two-stage integrator's first one skips them."""
         p, c, prm, r = self.particles, self.cells, self.params, self.rates
         self._sort()  # the rates are about to be recomputed: no need to carry them along
         self._state()
@@ -208,10 +209,10 @@ class Model:
         r.a2max, r.dt_cv = self.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.pr2,
                                                self.cs, self.vol, txx, txz, tzz, self.grad, c.cell_start,
                                                keys, c.grid.ncx, r.ax, r.az, r.drho)
-        if self.case.scheme.shifting > 0.0:
+        if final and self.case.scheme.shifting > 0.0:
             self.loops.shift_pass(prm, p.x, p.z, p.kind, self.vol, c.cell_start, keys, c.grid.ncx,
                                   self._shift[0], self._shift[1], self._shift[2])
-        if self.case.scheme.xsph > 0.0:
+        if final and self.case.scheme.xsph > 0.0:
             self.loops.xsph_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys, c.grid.ncx,
                                  r.xsx, r.xsz)
         r.a2max = max(r.a2max, self.boundary.after_interact(self))

@@ -27,9 +27,10 @@ _depth = nb.njit(**OPTS)(depth_factor)
 
 
 @nb.njit(inline="always", **OPTS)
-def _strip(xi, zi, vxi, vzi, ci, pc, wvx, wvz, h, c0, z_swl, depth, g):
-    """(f, nx, nz, wall point z, in_strip) of one piece pc = (ax, az, bx, bz, nx, nz) on a
-    particle at (xi, zi) with velocity v; the wall moves at (wvx, wvz)."""
+def _strip(xi, zi, uxi, uzi, ci, pc, h, c0, z_swl, depth, g):
+    """(f, nx, nz, in_strip) of one piece pc = (ax, az, bx, bz, nx, nz) on a particle at
+    (xi, zi) with velocity (uxi, uzi) relative to the wall. The wall's own dynamic head in ε(z)
+    is taken as 0 (exact for fixed walls; a board's is left out)."""
     ax_, az_, bx_, bz_, nx, nz = pc
     ex, ez = bx_ - ax_, bz_ - az_
     L2 = ex * ex + ez * ez
@@ -39,9 +40,8 @@ def _strip(xi, zi, vxi, vzi, ci, pc, wvx, wvz, h, c0, z_swl, depth, g):
     psi = (xi - ax_) * nx + (zi - az_) * nz
     if t < 0.0 or t >= 1.0 or psi <= 0.0 or psi >= 2.0 * h:
         return 0.0, nx, nz, False
-    zw = az_ + t * ez
-    un = (vxi - wvx) * nx + (vzi - wvz) * nz
-    f = _accel(psi, h, ci, un, _depth(zw, z_swl, depth, wvx * wvx + wvz * wvz, g), c0)
+    un = uxi * nx + uzi * nz
+    f = _accel(psi, h, ci, un, _depth(az_ + t * ez, z_swl, depth, 0.0, g), c0)
     return f, nx, nz, True
 
 
@@ -64,7 +64,7 @@ def wall_forces(x, z, vx, vz, kind, cs, piece, owner, body_piece, body_of_piece,
         covered = False
         for k in range(npc):
             pc = (piece[k, 0], piece[k, 1], piece[k, 2], piece[k, 3], piece[k, 4], piece[k, 5])
-            f, nx, nz, inside = _strip(xi, zi, vxi, vzi, ci, pc, 0.0, 0.0, h, c0, z_swl, depth, g)
+            f, nx, nz, inside = _strip(xi, zi, vxi, vzi, ci, pc, h, c0, z_swl, depth, g)
             if inside:
                 covered = True
                 fx += f * nx
@@ -83,7 +83,7 @@ def wall_forces(x, z, vx, vz, kind, cs, piece, owner, body_piece, body_of_piece,
             qvx, qvz = c * (vxi - wvx) + s * (vzi - wvz), -s * (vxi - wvx) + c * (vzi - wvz)
             pc = (body_piece[k, 0], body_piece[k, 1], body_piece[k, 2], body_piece[k, 3], body_piece[k, 4],
                   body_piece[k, 5])
-            f, nx, nz, inside = _strip(qx, qz, qvx, qvz, ci, pc, 0.0, 0.0, h, c0, z_swl, depth, g)
+            f, nx, nz, inside = _strip(qx, qz, qvx, qvz, ci, pc, h, c0, z_swl, depth, g)
             if inside:
                 covered = True
                 fx += f * (c * nx - s * nz)
@@ -92,7 +92,7 @@ def wall_forces(x, z, vx, vz, kind, cs, piece, owner, body_piece, body_of_piece,
             # in front of a convex corner: pushed radially from the nearest fixed piece end
             best = 4.0 * h * h
             bk = -1
-            vx_, vz_ = 0.0, 0.0
+            rx_, rz_, zv = 0.0, 0.0, 0.0
             for k in range(npc):
                 for e in range(2):
                     px_, pz_ = piece[k, 2 * e], piece[k, 2 * e + 1]
@@ -100,12 +100,12 @@ def wall_forces(x, z, vx, vz, kind, cs, piece, owner, body_piece, body_of_piece,
                     d2 = dxp * dxp + dzp * dzp
                     # on the fluid side of the piece: a particle behind it is the guard's
                     if d2 < best and dxp * piece[k, 4] + dzp * piece[k, 5] > -1e-12:
-                        best, bk, vx_, vz_ = d2, k, dxp, dzp
+                        best, bk, rx_, rz_, zv = d2, k, dxp, dzp, pz_
             if bk >= 0 and best > 0.0:
                 d = math.sqrt(best)
-                nx, nz = vx_ / d, vz_ / d
+                nx, nz = rx_ / d, rz_ / d
                 un = vxi * nx + vzi * nz
-                f = _accel(d, h, ci, un, _depth(zi - vz_, z_swl, depth, 0.0, g), c0)
+                f = _accel(d, h, ci, un, _depth(zv, z_swl, depth, 0.0, g), c0)
                 fx += f * nx
                 fz += f * nz
                 reaction[owner[bk], 0] -= mass * f * nx
