@@ -9,29 +9,26 @@
     sphflume validate CASE [--resolution preview|thesis|fine] [...]   run, then write the report
     sphflume report CASE RUN_DIR                                      rebuild a report from a run
     sphflume compare RUN_DIR RUN_DIR ... [--out DIR]                  runs of one lab case side by side
+    sphflume sweep CASE_OR_SWEEP_FILE --vary KEY=V1,V2,… [--vary …] [--zip | --one-at-a-time] [--end-time T]
+                 [--resolution R] [--scheme S] [--domain D] [--set KEY=VALUE …] [--out DIR]
+                 [--workers N] [--threads N] [--scheduler ADDRESS] [--no-vtk] [--parquet]
+                 [--quantity TEXT …]       a parameter study on Dask (local cores or a cluster)
     sphflume sphysics FOLDER [--case CASE] [--extract INPUT] [--out DIR] [--nb N]   a SPHysics 2D run
                  read back: frames, the case's measurements, the thesis' appendix-A extraction
 """
 from __future__ import annotations
 
 import argparse
-import ast
 import math
 import signal
 import sys
 
 from sphflume.setup.case import CaseError, builtin_cases, load_case
+from sphflume.setup.case.variants import parse_value
 
 #: Exit codes: 0 completed, 1 stopped early (unstable is 3), 2 refused input, 128 + signal
 #: number when stopped by a signal (130 SIGINT, 143 SIGTERM), as a shell reports it.
 EXIT_UNSTABLE = 3
-
-
-def _value(text: str):
-    try:
-        return ast.literal_eval(text)
-    except (ValueError, SyntaxError):
-        return text
 
 
 def parse_overrides(items) -> dict:
@@ -41,7 +38,7 @@ def parse_overrides(items) -> dict:
         if "=" not in item:
             raise CaseError("--set", item, "expected KEY=VALUE, e.g. resolution.dx=0.01")
         k, v = item.split("=", 1)
-        out[k.strip()] = _value(v.strip())
+        out[k.strip()] = parse_value(v.strip())
     return out
 
 
@@ -86,6 +83,29 @@ def _parser() -> argparse.ArgumentParser:
                         "records overlaid)")
     cp.add_argument("runs", nargs="+", help="the runs' output folders")
     cp.add_argument("--out", help="where to write compare.md/.html (default: sphflume_out/compare_CASE)")
+    sw = sub.add_parser("sweep", help="a parameter study: the case run at every point of a grid of settings, on "
+                        "Dask (this machine's cores, or a cluster), with the study's table and report")
+    sw.add_argument("case", help="built-in case name, a TOML case file, or a sweep file (TOML with a [vary] table)")
+    sw.add_argument("--vary", action="append", metavar="KEY=V1,V2,…",
+                    help="a case key and its values (repeatable: a full grid), e.g. resolution.coef_dx=1.5,2.0; "
+                    "resolution=preview,medium varies the resolution variant")
+    sw.add_argument("--zip", action="store_true", help="pair the --vary lists instead of a full grid")
+    sw.add_argument("--one-at-a-time", action="store_true", help="the base point (each key's first value) and "
+                    "each key varied alone from it, as the thesis' sensitivity study (instead of a full grid)")
+    sw.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a case key for every point")
+    sw.add_argument("--resolution", help="the case's resolution variant for every point")
+    sw.add_argument("--scheme", help="the case's scheme variant for every point")
+    sw.add_argument("--domain", help="the case's domain variant for every point")
+    sw.add_argument("--end-time", type=float, help="every point's end time [s] (default: the case's)")
+    sw.add_argument("--out", help="the sweep's folder (default: sphflume_out/sweep_CASE)")
+    sw.add_argument("--workers", type=int, help="local Dask worker processes (default: cores / threads)")
+    sw.add_argument("--threads", type=int, help="CPU threads per run (default 1)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://10.0.0.5:8786 "
+                    "(start its workers with --nthreads 1)")
+    sw.add_argument("--no-vtk", action="store_true", help="no particle frames (records only: smaller, faster)")
+    sw.add_argument("--parquet", action="store_true", help="also write sweep.parquet (needs pyarrow)")
+    sw.add_argument("--quantity", action="append", metavar="TEXT",
+                    help="tabulate only the report rows whose name holds TEXT (repeatable)")
     sp = sub.add_parser("sphysics", help="read a SPHysics 2D run (PART files, DT) back: sphflume frames, "
                         "a case's measurements, the thesis' appendix-A extraction")
     sp.add_argument("folder", help="the SPHysics run folder (PART_0001…, DT, matlabin)")
@@ -173,6 +193,8 @@ def _main(args) -> int:
         return _resume(args)
     if args.command == "sphysics":
         return _sphysics(args)
+    if args.command == "sweep":
+        return _sweep(args)
     case = load_case(args.case, parse_overrides(args.set), _variants(args))
     if args.command == "validate":
         from sphflume import experiments
@@ -232,6 +254,48 @@ def _sphysics(args) -> int:
     print(f"{args.folder}: {run.info['frames']} frames to t = {run.info['t_end']:.4g} s → {out} "
           f"({', '.join(['frames'] + run.info['measurements'])})")
     return 0
+
+
+def _sweep(args) -> int:
+    import tomllib
+    from pathlib import Path
+
+    from sphflume.study.plan import Plan, parse_vary, read_sweep_file
+    from sphflume.study.sweep import sweep
+    if args.end_time is not None and not (math.isfinite(args.end_time) and args.end_time > 0):
+        print(f"error: --end-time: must be a finite number of seconds > 0, got {args.end_time}", file=sys.stderr)
+        return 2
+    path = Path(args.case)
+    is_file = path.suffix == ".toml" and path.is_file()
+    try:
+        sweep_file = is_file and "vary" in tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError, OSError):
+        sweep_file = False  # load_case says what is wrong with it
+    if sweep_file:
+        plan = read_sweep_file(path)
+        for flag in ("vary", "set", "resolution", "scheme", "domain", "quantity"):
+            if getattr(args, flag):
+                raise CaseError(str(path), flag, f"--{flag} and a sweep file: put it in the file instead")
+        plan.zip = plan.zip or args.zip
+        plan.one_at_a_time = plan.one_at_a_time or args.one_at_a_time
+        if args.end_time is not None:
+            plan.end_time = args.end_time
+    else:
+        if not args.vary:
+            raise CaseError(args.case, "--vary", "give at least one --vary KEY=V1,V2,… (or a sweep file)")
+        plan = Plan(args.case, parse_vary(args.vary), args.zip, parse_overrides(args.set), _variants(args),
+                    args.end_time, list(args.quantity or []), one_at_a_time=args.one_at_a_time)
+        plan.check_keys()
+    try:
+        table = sweep(args.case, plan=plan, out=args.out, scheduler=args.scheduler, workers=args.workers,
+                      threads=args.threads, write_vtk=False if args.no_vtk else None, parquet=args.parquet)
+    except ImportError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    bad = [ln for ln in table.lines if ln.get("status") != "completed"]
+    print(f"sweep: {len(table.lines) - len(bad)} of {len(table.lines)} points completed in {table.wall_s:.0f} s; "
+          f"report {table.folder / 'sweep.html'} (sweep.md, sweep.csv)")
+    return 0 if not bad else 1
 
 
 def _resume(args) -> int:

@@ -130,6 +130,22 @@ class RunFolder:
                 "frames": list(self.writer.frames) if self.writer is not None else []}
 
 
+def lock_holder(path) -> str | None:
+    """The pid (as text) of the process writing into the run folder ``path``, or None when no
+    process holds its lock (no run, or one that has ended, however it ended)."""
+    try:
+        fh = open(Path(path) / LOCK, "r")
+    except OSError:
+        return None
+    with fh:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except OSError:
+            return fh.read().strip() or "?"
+        fcntl.flock(fh, fcntl.LOCK_UN)
+        return None
+
+
 def _why(err: OSError) -> str:
     if err.errno == errno.ENOTDIR:
         return "a part of the path is a file, not a folder"
@@ -144,4 +160,4 @@ def _why(err: OSError) -> str:
     return err.strerror or str(err)
 
 
-__all__ = ["RunFolder", "RunFolderError", "RUN_MARKERS"]
+__all__ = ["RunFolder", "RunFolderError", "RUN_MARKERS", "lock_holder"]

@@ -70,7 +70,7 @@ def _err(r: Row) -> str:
     return s + mark
 
 
-def _write_pages(folder: Path, stem: str, title: str, intro: list[str], head: list[str], cells: list[list[str]],
+def write_pages(folder: Path, stem: str, title: str, intro: list[str], head: list[str], cells: list[list[str]],
                  figures: list[Figure], notes: list[str], width: int) -> tuple[Path, Path]:
     """Write ``{stem}.md`` and ``{stem}.html``: the intro, one table (``head``, rows of text
     ``cells``), the notes and the figures (already in ``folder``)."""
@@ -105,7 +105,7 @@ def write(folder: Path, title: str, intro: list[str], rows: list[Row], figures: 
     """Write ``report.md`` and ``report.html`` into ``folder`` (figures already there)."""
     cells = [[r.quantity + (f" [{r.unit}]" if r.unit else ""), _fmt(r.measured), _fmt(r.thesis), _fmt(r.sphflume),
               _err(r), r.target] for r in rows]
-    return _write_pages(folder, "report", title, intro,
+    return write_pages(folder, "report", title, intro,
                         ["quantity", "measured", "thesis SPHysics", "sphflume", "error", "target"], cells,
                         figures, notes, 1100)
 
@@ -151,7 +151,7 @@ def write_comparison(folder: Path, title: str, intro: list[str], headers: list[s
     """Write ``compare.md`` and ``compare.html``: one column per run (``headers``)."""
     cells = [[r.quantity + (f" [{r.unit}]" if r.unit else ""), _fmt(r.measured), _fmt(r.thesis),
               *[_cell(x) for x in r.runs], r.target] for r in rows]
-    return _write_pages(folder, "compare", title, intro, ["quantity", "measured", "thesis SPHysics", *headers, "target"],
+    return write_pages(folder, "compare", title, intro, ["quantity", "measured", "thesis SPHysics", *headers, "target"],
                         cells, figures, notes, 1300)
 
 

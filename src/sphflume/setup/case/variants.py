@@ -3,9 +3,19 @@
 defines (``[resolutions.thesis]``, ``[schemes.thesis]``, ``[domains.short]``)."""
 from __future__ import annotations
 
+import ast
 import copy
 
 from sphflume.setup.case.schema import CaseError
+
+
+def parse_value(text: str):
+    """A value given on a command line or in a list: a Python literal (``0.01``, ``true`` is
+    text, ``True``, ``[0, 1]``), else the text itself (``"wendland_c2"``)."""
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return text
 
 
 def _apply_overrides(raw: dict, overrides: dict | None, file: str) -> dict:

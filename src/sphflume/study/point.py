@@ -1,0 +1,174 @@
+"""One sweep point, run where Dask puts it: an ordinary run in the point's own folder, picked
+up where an earlier attempt left it.
+
+``state(folder, end_time)`` says what a point's folder holds: ``new``; ``done`` (completed to
+the end time, or unstable: a physical result, recorded, not rerun); ``extend`` (completed to
+an earlier end time); ``resume`` (a checkpoint of a stopped, paused or lost run); ``restart``
+(a failed run, or one lost before its first checkpoint); ``busy`` (a live process holds it).
+
+``run_point(task)`` is the function a worker runs: it takes the folder as it finds it, runs
+(or resumes) the point, and returns its summary (``summary``). Where the worker cannot see
+the sweep's folder (another machine, no shared file system: the sweep's token file is not
+there), it runs in a folder of its own and ships the point's files back in the summary.
+"""
+from __future__ import annotations
+
+import io
+import json
+import os
+import shutil
+import socket
+import tempfile
+import time
+import traceback
+import zipfile
+from pathlib import Path
+
+from sphflume.io.folder import lock_holder
+from sphflume.io.results import Run, RunFileError
+
+#: The file by which a worker knows it sees the sweep's own folder (a shared file system).
+TOKEN = ".sweep-token"
+#: Files not shipped back from a worker (the checkpoint is only needed where the run goes on).
+_NOT_SHIPPED = {"checkpoint.npz", "run.lock"}
+
+
+def _info(folder: Path) -> dict | None:
+    try:
+        return json.loads((folder / "run.json").read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def state(folder: str | Path, end_time: float) -> str:
+    """What the point's folder holds (see the module)."""
+    folder = Path(folder)
+    info = _info(folder)
+    if info is None:
+        if folder.is_dir() and any(e.name != "run.lock" for e in folder.iterdir()):
+            return "foreign"
+        return "new"
+    if lock_holder(folder) is not None:
+        return "busy"
+    status = info.get("status")
+    has_ckpt = (folder / "checkpoint.npz").is_file()
+    if status == "completed":
+        return "done" if info.get("t_end", 0.0) >= end_time - 1e-9 else ("extend" if has_ckpt else "restart")
+    if status == "unstable":
+        return "done"
+    if status in ("interrupted", "paused", "running") and has_ckpt:
+        return "resume"
+    return "restart"
+
+
+def run_point(task: dict) -> dict:
+    """Run one point (a worker's job). ``task``: case, overrides, variants, end_time, threads,
+    write_vtk, folder (absolute), token, quantities, and ``files`` (the point's folder zipped,
+    where the worker does not share the sweep's folder and there is something to resume)."""
+    folder = Path(task["folder"])
+    shared = _sees(folder.parent, task["token"])
+    if not shared:
+        work = Path(tempfile.mkdtemp(prefix="sphflume-point-"))
+        folder = work / folder.name
+        folder.mkdir()
+        if task.get("files"):
+            zipfile.ZipFile(io.BytesIO(task["files"])).extractall(folder)
+    out = _run(task, folder)
+    out["host"] = socket.gethostname()
+    out["pid"] = os.getpid()
+    if not shared:
+        out["files"] = _zip(folder, _NOT_SHIPPED)
+        shutil.rmtree(folder.parent, ignore_errors=True)
+    return out
+
+
+def _sees(parent: Path, token: str) -> bool:
+    try:
+        return (parent / TOKEN).read_text().strip() == token
+    except OSError:
+        return False
+
+
+def _run(task: dict, folder: Path) -> dict:
+    from sphflume.engine.watch import Unstable
+    from sphflume.setup.case import load_case
+    from sphflume.simulation import Simulation
+
+    end = task["end_time"]
+    case = load_case(task["case"], task["overrides"], task["variants"])
+    end = case.time.end if end is None else end
+    how = state(folder, end)
+    attempt = {"new": "first", "done": "finished before", "extend": "extended", "resume": "resumed from its checkpoint",
+               "restart": "restarted (an earlier attempt was lost or failed)"}.get(how, how)
+    if how == "busy":
+        raise RuntimeError(f"{folder}: another process (pid {lock_holder(folder)}) is running this point")
+    if how == "foreign":
+        raise RuntimeError(f"{folder}: holds files of no run; move them away")
+    t0 = time.perf_counter()
+    error, tb = None, None
+    if how != "done":
+        try:
+            if how in ("resume", "extend"):
+                sim = Simulation.resume(folder, end_time=end, threads=task["threads"], progress=False)
+            else:
+                sim = Simulation(case, out_dir=folder, end_time=end, threads=task["threads"],
+                                 write_vtk=task["write_vtk"], progress=False, overwrite=how == "restart")
+            sim.run()
+        except Unstable:
+            pass  # recorded in run.json as unstable, with its diagnosis
+        except Exception as err:  # noqa: BLE001 - a point's error is recorded; the sweep goes on
+            error, tb = f"{type(err).__name__}: {err}", traceback.format_exc()
+    out = summary(folder, task.get("quantities") or [])
+    out["attempt"] = attempt
+    out["point_s"] = time.perf_counter() - t0
+    if error is not None:
+        out["status"] = "failed"
+        out["diagnosis"] = error
+        out["traceback"] = tb
+    return out
+
+
+def summary(folder: str | Path, quantities: list[str]) -> dict:
+    """A finished point's line of the study's table: status and diagnosis, time reached,
+    steps, wall time [s], particles, particle-steps/s, and its quantities (dicts of
+    ``quantities.as_dicts``)."""
+    from sphflume.study import quantities as qty
+    folder = Path(folder)
+    try:
+        run = Run(folder)
+    except RunFileError as err:
+        return dict(status="failed", diagnosis=str(err), rows=[])
+    i = run.info
+    out = dict(status=i.get("status"), diagnosis=i.get("diagnosis", ""), t_end=i.get("t_end"),
+               end_time=i.get("end_time"), steps=i.get("steps"), wall_s=i.get("wall_s"),
+               particles=(i.get("particles") or {}).get("total"),
+               particle_steps_per_s=i.get("particle_steps_per_s"), threads=(i.get("machine") or {}).get("threads"))
+    try:
+        out["rows"] = qty.as_dicts(qty.rows(run, quantities))
+    except (RunFileError, KeyError, ValueError, IndexError) as err:
+        out["rows"] = []
+        out["diagnosis"] = (out["diagnosis"] + "; " if out["diagnosis"] else "") + f"quantities not read: {err}"
+    return out
+
+
+def _zip(folder: Path, skip) -> bytes:
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
+        for f in sorted(folder.rglob("*")):
+            if f.is_file() and f.name not in skip:
+                z.write(f, f.relative_to(folder))
+    return buf.getvalue()
+
+
+def zip_folder(folder: Path) -> bytes | None:
+    """The point's folder zipped, to send to a worker that cannot see it (checkpoint included),
+    or None where there is nothing to continue."""
+    return _zip(folder, {"run.lock"}) if (folder / "checkpoint.npz").is_file() else None
+
+
+def unpack(files: bytes, folder: Path) -> None:
+    """Write a point's shipped files into its folder in the sweep (replacing what was there)."""
+    if folder.exists():
+        shutil.rmtree(folder)
+    folder.mkdir(parents=True)
+    zipfile.ZipFile(io.BytesIO(files)).extractall(folder)

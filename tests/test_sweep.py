@@ -1,0 +1,270 @@
+"""Parameter studies on Dask: the plan (grid, zip, names, bad input named), points run by a real
+Dask scheduler and two worker processes on loopback giving the numbers of the same runs made one
+by one, a worker killed mid-sweep, a stopped sweep picked up without rerunning what finished, an
+unstable point recorded, and a worker that cannot see the sweep's folder shipping its files back.
+
+The case is tests/data/resume_flume.toml (600 particles, every kind of measurement): a point of
+0.15 s takes a few seconds, so the Dask tests are about processes and files, not physics."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+import sphflume
+from sphflume.cli import main
+from sphflume.io.folder import lock_holder
+from sphflume.setup.case import CaseError
+from sphflume.study import point as pt
+from sphflume.study.plan import Plan, folder_name, parse_vary, read_sweep_file, split_values
+
+CASE = str(Path(__file__).parent / "data" / "resume_flume.toml")
+
+
+# ---------------------------------------------------------------------------- the plan
+
+def test_values_split_at_top_level_commas_only():
+    assert split_values("1,2, [3,4],'a,b'") == ["1", "2", "[3,4]", "'a,b'"]
+    assert parse_vary(["eos.coef_sound=10,12.5", "scheme.kernel=cubic_spline,wendland_c2"]) == {
+        "eos.coef_sound": [10, 12.5], "scheme.kernel": ["cubic_spline", "wendland_c2"]}
+
+
+def test_a_grid_varies_the_last_key_fastest_and_zip_pairs_the_lists():
+    vary = {"eos.coef_sound": [10, 12], "scheme.cfl": [0.1, 0.2, 0.3]}
+    grid = Plan(CASE, vary).points()
+    assert [tuple(p.settings.values()) for p in grid] == [(10, 0.1), (10, 0.2), (10, 0.3), (12, 0.1), (12, 0.2),
+                                                          (12, 0.3)]
+    assert grid[1].name == "eos.coef_sound=10__scheme.cfl=0.2"
+    assert grid[1].overrides == {"eos.coef_sound": 10, "scheme.cfl": 0.2}
+    paired = Plan(CASE, {"eos.coef_sound": [10, 12], "scheme.cfl": [0.1, 0.2]}, zip=True).points()
+    assert [tuple(p.settings.values()) for p in paired] == [(10, 0.1), (12, 0.2)]
+    with pytest.raises(CaseError, match="as many values"):
+        Plan(CASE, vary, zip=True).points()
+
+
+def test_one_at_a_time_varies_each_key_alone_from_the_base_point():
+    # the thesis' §5.4 design: 1 + (3 − 1) + (2 − 1) = 4 points, not 3 × 2
+    ps = Plan(CASE, {"resolution.coef_dx": [1.5, 1.3, 2.0], "eos.coef_sound": [10, 15]}, one_at_a_time=True).points()
+    assert [tuple(p.settings.values()) for p in ps] == [(1.5, 10), (1.3, 10), (2.0, 10), (1.5, 15)]
+    with pytest.raises(CaseError, match="two designs"):
+        Plan(CASE, {"eos.coef_sound": [10, 15]}, zip=True, one_at_a_time=True).points()
+
+
+def test_a_variant_group_is_varied_by_its_name():
+    ps = Plan("hsiao_lin2010", {"resolution": ["preview", "medium"]}, variants={"domains": "short"}).points()
+    assert [p.variants for p in ps] == [{"domains": "short", "resolutions": "preview"},
+                                        {"domains": "short", "resolutions": "medium"}]
+    with pytest.raises(CaseError, match="varied and also fixed"):
+        Plan("hsiao_lin2010", {"resolution": ["preview"]}, variants={"resolutions": "medium"}).check_keys()
+
+
+def test_bad_input_is_refused_before_anything_runs(tmp_path):
+    # a value the case schema refuses names the key and the point; nothing is written
+    with pytest.raises(CaseError, match=r"scheme.cfl.*sweep point scheme.cfl=5"):
+        sphflume.sweep(CASE, {"scheme.cfl": [0.2, 5]}, out=tmp_path / "s")
+    assert not (tmp_path / "s").exists()
+    with pytest.raises(CaseError, match="given twice"):
+        parse_vary(["scheme.cfl=0.1,0.1"])
+    with pytest.raises(CaseError, match="share the folder"):
+        Plan(CASE, {"output.folder": ["a b", "a-b"]}).points()
+    assert folder_name({"resolution.dx": 0.01, "scheme.kernel": "a/b"}) == "resolution.dx=0.01__scheme.kernel=a-b"
+    assert main(["sweep", CASE, "--vary", "scheme.cfl"]) == 2
+    assert main(["sweep", CASE]) == 2  # nothing varied
+
+
+@pytest.mark.parametrize("text, key", [
+    ('case = "dambreak"\n[vary]\n"scheme.cfl" = 0.2\n', "vary.scheme.cfl"),
+    ('case = "dambreak"\nvary = {}\n', "vary"),
+    ('[vary]\n"scheme.cfl" = [0.2]\n', "case"),
+    ('case = "dambreak"\nend_time = -1\n[vary]\n"scheme.cfl" = [0.2]\n', "end_time"),
+    ('case = "dambreak"\ncolour = 1\n[vary]\n"scheme.cfl" = [0.2]\n', "colour"),
+    ('case = "dambreak"\n[vary]\n"scheme.cfl" = [0.2, 0.2]\n', "vary.scheme.cfl"),
+])
+def test_a_bad_sweep_file_names_its_key(tmp_path, text, key, capsys):
+    f = tmp_path / "study.toml"
+    f.write_text(text)
+    with pytest.raises(CaseError) as err:
+        read_sweep_file(f)
+    assert err.value.file == str(f) and err.value.key == key
+    assert main(["sweep", str(f)]) == 2
+    assert f"{f}: {key}" in capsys.readouterr().err
+
+
+def test_a_sweep_file_reads_like_the_command_line(tmp_path):
+    f = tmp_path / "study.toml"
+    f.write_text(f'case = "{CASE}"\nend_time = 0.1\nquantities = ["G1"]\n[set]\n"scheme.cfl" = 0.25\n'
+                 "[vary]\neos.coef_sound = [10, 12]\n")  # an unquoted dotted key: TOML nests it
+    plan = read_sweep_file(f)
+    assert plan.vary == {"eos.coef_sound": [10, 12]} and plan.overrides == {"scheme.cfl": 0.25}
+    assert plan.end_time == 0.1 and plan.quantities == ["G1"]
+    assert [c.scheme.cfl for _, c in plan.cases()] == [0.25, 0.25]
+
+
+# ---------------------------------------------------------------------------- points on Dask
+
+def _one_by_one(tmp_path, vary, end):
+    """The points run here, one after the other, one thread each: their summaries by name."""
+    out = {}
+    for p in Plan(CASE, vary).points():
+        folder = tmp_path / "alone" / p.name
+        c = sphflume.load_case(CASE, p.overrides)
+        sphflume.Simulation(c, out_dir=folder, end_time=end, threads=1, progress=False, write_vtk=False).run()
+        out[p.name] = pt.summary(folder, [])
+    return out
+
+
+def _values(line):
+    """quantity → value, NaN as the text 'nan' (a gauge that stays dry has no peak), so that two
+    lines compare equal exactly when every number is the same."""
+    return {r["quantity"]: "nan" if r["value"] != r["value"] else r["value"] for r in line["rows"]}
+
+
+@pytest.fixture
+def dask_cluster(tmp_path):
+    """A real ``dask scheduler`` and two ``dask worker`` processes (one thread each, no nanny:
+    a killed worker stays dead) on loopback; yields (address, worker processes)."""
+    env = dict(os.environ, NUMBA_NUM_THREADS="1")
+    sched_file = tmp_path / "scheduler.json"
+    dask = str(Path(sys.executable).parent / "dask")  # the console script the README's install gives
+    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--dashboard-address", ":0",
+                                      "--scheduler-file", str(sched_file)], env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        deadline = time.time() + 60
+        while not sched_file.is_file() and time.time() < deadline:
+            time.sleep(0.2)
+        address = json.loads(sched_file.read_text())["address"]
+        workers = [subprocess.Popen([dask, "worker", address, "--nthreads", "1",
+                                     "--no-nanny", "--local-directory", str(tmp_path / f"w{k}")], env=env,
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for k in range(2)]
+        procs += workers
+        from distributed import Client
+        with Client(address, timeout="30s") as c:
+            c.wait_for_workers(2, timeout=60)
+        yield address, workers
+    finally:
+        for p in procs[::-1]:
+            p.kill()
+            p.wait()
+
+
+@pytest.mark.slow
+def test_a_sweep_on_a_dask_scheduler_gives_the_numbers_of_the_runs_made_one_by_one(tmp_path, dask_cluster):
+    address, workers = dask_cluster
+    vary = {"eos.coef_sound": [10, 12], "scheme.cfl": [0.15, 0.2]}
+    rc = main(["sweep", CASE, "--vary", "eos.coef_sound=10,12", "--vary", "scheme.cfl=0.15,0.2", "--end-time", "0.15",
+               "--scheduler", address, "--out", str(tmp_path / "sweep"), "--no-vtk"])
+    assert rc == 0
+    alone = _one_by_one(tmp_path, vary, 0.15)
+    got = json.loads((tmp_path / "sweep" / "sweep.json").read_text())
+    assert sorted(got) == sorted(alone)
+    hosts = {(got[n]["host"], got[n]["pid"]) for n in got}
+    assert len(hosts) == 2, "both workers took points"
+    for name, line in alone.items():
+        assert got[name]["status"] == "completed" and got[name]["steps"] == line["steps"]
+        # one thread per run here and there: the same sums in the same order, so the same bits
+        assert _values(got[name]) == _values(line), name
+    csv = (tmp_path / "sweep" / "sweep.csv").read_text().splitlines()
+    assert len(csv) == 5 and csv[0].startswith("eos.coef_sound,scheme.cfl,status")
+    assert (tmp_path / "sweep" / "sweep.html").is_file()
+    assert (tmp_path / "sweep" / "gauges__eos.coef_sound.png").is_file()
+
+
+@pytest.mark.slow
+def test_a_worker_killed_mid_sweep_has_its_point_run_again(tmp_path, dask_cluster):
+    address, workers = dask_cluster
+    out = tmp_path / "sweep"
+    by_pid = {str(w.pid): w for w in workers}
+    killed = {}
+
+    def kill_one_running():
+        # the first point whose folder a live worker holds (its run.lock) loses that worker
+        deadline = time.time() + 300
+        while time.time() < deadline and not killed:
+            for folder in (out.glob("*/run.json") if out.is_dir() else []):
+                pid = lock_holder(folder.parent)
+                if pid in by_pid and json.loads(folder.read_text()).get("status") == "running":
+                    time.sleep(0.5)  # well into its stepping
+                    by_pid[pid].send_signal(signal.SIGKILL)
+                    killed[folder.parent.name] = pid
+                    return
+            time.sleep(0.1)
+
+    watcher = threading.Thread(target=kill_one_running, daemon=True)
+    watcher.start()
+    table = sphflume.sweep(CASE, {"eos.coef_sound": [10, 11, 12, 13]}, end_time=0.6, scheduler=address, out=out,
+                           write_vtk=False, progress=False)
+    watcher.join(5)
+    assert killed, "no worker was caught running a point"
+    name, pid = next(iter(killed.items()))
+    assert [ln["status"] for ln in table.lines] == ["completed"] * 4
+    line = next(ln for ln in table.lines if ln["name"] == name)
+    assert line["attempt"].startswith(("restarted", "resumed")) and str(line["pid"]) != pid
+    assert json.loads((out / name / "run.json").read_text())["t_end"] == pytest.approx(0.6)
+
+
+# ---------------------------------------------------------------------------- picked up again
+
+@pytest.mark.slow
+def test_a_stopped_sweep_resumes_without_rerunning_finished_points(tmp_path):
+    out = tmp_path / "sweep"
+    vary = {"eos.coef_sound": [10, 12, 14]}
+    first = sphflume.sweep(CASE, vary, end_time=0.2, out=out, workers=1, write_vtk=False, progress=False)
+    assert [ln["status"] for ln in first.lines] == ["completed"] * 3
+    names = [ln["name"] for ln in first.lines]
+    stamp = (out / names[0] / "run.json").stat().st_mtime_ns
+    # the second point as a sweep stopped in the middle of it leaves it: paused, checkpointed
+    c = sphflume.load_case(CASE, {"eos.coef_sound": 12})
+    sphflume.Simulation(c, out_dir=out / names[1], end_time=0.2, threads=1, progress=False, write_vtk=False,
+                        overwrite=True).run(max_steps=50)
+    import shutil
+    shutil.rmtree(out / names[2])  # and the third not started
+    again = sphflume.sweep(CASE, vary, end_time=0.2, out=out, workers=1, write_vtk=False, progress=False)
+    att = {ln["name"]: ln["attempt"] for ln in again.lines}
+    assert att == {names[0]: "finished before", names[1]: "resumed from its checkpoint", names[2]: "first"}
+    assert (out / names[0] / "run.json").stat().st_mtime_ns == stamp  # not touched
+    info = json.loads((out / names[1] / "run.json").read_text())
+    assert [s["steps"] for s in info["sittings"]][0] == 50
+    for a, b in zip(first.lines, again.lines):  # a resumed run continues bit for bit
+        assert _values(a) == _values(b)
+
+
+@pytest.mark.slow
+def test_an_unstable_point_is_recorded_and_the_sweep_goes_on(tmp_path):
+    # a time-step floor above the CFL step stops that point at its first step (the watch's
+    # "time step collapsed"); the other point runs to its end
+    out = tmp_path / "sweep"
+    t = sphflume.sweep(CASE, {"stability.dt_min": [1e-7, 1e-2]}, end_time=0.1, out=out, workers=1,
+                       write_vtk=False, progress=False)
+    st = {ln["settings"]["stability.dt_min"]: ln for ln in t.lines}
+    assert st[1e-7]["status"] == "completed"
+    assert st[1e-2]["status"] == "unstable" and "time step" in st[1e-2]["diagnosis"]
+    again = sphflume.sweep(CASE, {"stability.dt_min": [1e-7, 1e-2]}, end_time=0.1, out=out, workers=1,
+                           write_vtk=False, progress=False)
+    assert {ln["attempt"] for ln in again.lines} == {"finished before"}  # unstable is a result, not rerun
+    assert "unstable" in (out / "sweep.md").read_text()
+
+
+def test_a_worker_that_cannot_see_the_sweep_folder_ships_the_files_back(tmp_path):
+    # the worker's view of the sweep folder lacks the token: it runs elsewhere and returns the files
+    sweep_dir = tmp_path / "sweep"
+    sweep_dir.mkdir()
+    (sweep_dir / pt.TOKEN).write_text("the-client's-token\n")
+    task = dict(case=CASE, overrides={"eos.coef_sound": 10}, variants={}, end_time=0.05, threads=1, write_vtk=False,
+                folder=str(sweep_dir / "p"), token="another-token", quantities=[], files=None)
+    res = pt.run_point(task)
+    assert not (sweep_dir / "p").exists() and res["status"] == "completed"
+    pt.unpack(res.pop("files"), sweep_dir / "p")
+    assert {"run.json", "gauges.csv", "forces.csv"} <= {f.name for f in (sweep_dir / "p").iterdir()}
+    assert not (sweep_dir / "p" / "checkpoint.npz").exists()
+    assert _values(pt.summary(sweep_dir / "p", [])) == _values(res)
+    # with the right token it writes in place
+    task["token"] = "the-client's-token"
+    task["folder"] = str(sweep_dir / "q")
+    res = pt.run_point(task)
+    assert "files" not in res and (sweep_dir / "q" / "run.json").is_file()
