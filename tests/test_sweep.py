@@ -158,7 +158,7 @@ def test_a_sweep_on_a_dask_scheduler_gives_the_numbers_of_the_runs_made_one_by_o
     address, workers = dask_cluster
     vary = {"eos.coef_sound": [10, 12], "scheme.cfl": [0.15, 0.2]}
     rc = main(["sweep", CASE, "--vary", "eos.coef_sound=10,12", "--vary", "scheme.cfl=0.15,0.2", "--end-time", "0.15",
-               "--scheduler", address, "--out", str(tmp_path / "sweep"), "--no-vtk"])
+               "--scheduler", address, "--out", str(tmp_path / "sweep")])
     assert rc == 0
     alone = _one_by_one(tmp_path, vary, 0.15)
     got = json.loads((tmp_path / "sweep" / "sweep.json").read_text())
@@ -214,7 +214,7 @@ def test_a_worker_killed_mid_sweep_has_its_point_run_again(tmp_path, dask_cluste
 def test_a_stopped_sweep_resumes_without_rerunning_finished_points(tmp_path):
     out = tmp_path / "sweep"
     vary = {"eos.coef_sound": [10, 12, 14]}
-    first = sphflume.sweep(CASE, vary, end_time=0.2, out=out, workers=1, write_vtk=False, progress=False)
+    first = sphflume.sweep(CASE, vary, end_time=0.2, out=out, workers=1, progress=False)
     assert [ln["status"] for ln in first.lines] == ["completed"] * 3
     names = [ln["name"] for ln in first.lines]
     stamp = (out / names[0] / "run.json").stat().st_mtime_ns
@@ -224,7 +224,7 @@ def test_a_stopped_sweep_resumes_without_rerunning_finished_points(tmp_path):
                         overwrite=True).run(max_steps=50)
     import shutil
     shutil.rmtree(out / names[2])  # and the third not started
-    again = sphflume.sweep(CASE, vary, end_time=0.2, out=out, workers=1, write_vtk=False, progress=False)
+    again = sphflume.sweep(CASE, vary, end_time=0.2, out=out, workers=1, progress=False)
     att = {ln["name"]: ln["attempt"] for ln in again.lines}
     assert att == {names[0]: "finished before", names[1]: "resumed from its checkpoint", names[2]: "first"}
     assert (out / names[0] / "run.json").stat().st_mtime_ns == stamp  # not touched
@@ -240,12 +240,12 @@ def test_an_unstable_point_is_recorded_and_the_sweep_goes_on(tmp_path):
     # "time step collapsed"); the other point runs to its end
     out = tmp_path / "sweep"
     t = sphflume.sweep(CASE, {"stability.dt_min": [1e-7, 1e-2]}, end_time=0.1, out=out, workers=1,
-                       write_vtk=False, progress=False)
+                       progress=False)
     st = {ln["settings"]["stability.dt_min"]: ln for ln in t.lines}
     assert st[1e-7]["status"] == "completed"
     assert st[1e-2]["status"] == "unstable" and "time step" in st[1e-2]["diagnosis"]
     again = sphflume.sweep(CASE, {"stability.dt_min": [1e-7, 1e-2]}, end_time=0.1, out=out, workers=1,
-                           write_vtk=False, progress=False)
+                           progress=False)
     assert {ln["attempt"] for ln in again.lines} == {"finished before"}  # unstable is a result, not rerun
     assert "unstable" in (out / "sweep.md").read_text()
 
@@ -268,3 +268,23 @@ def test_a_worker_that_cannot_see_the_sweep_folder_ships_the_files_back(tmp_path
     task["folder"] = str(sweep_dir / "q")
     res = pt.run_point(task)
     assert "files" not in res and (sweep_dir / "q" / "run.json").is_file()
+
+
+def test_the_table_flattens_to_csv_and_parquet_alike(tmp_path):
+    # two points' lines as workers return them: a quantity missing from one is empty there
+    from sphflume.study.table import Table
+    rows = [dict(quantity="WG1 crest", unit="m", value=0.066, error=-0.07, passed=True, measured=0.0713, target="±10 %",
+                 absolute=False)]
+    lines = [dict(settings={"eos.coef_sound": 10}, status="completed", wall_s=12.5, rows=rows),
+             dict(settings={"eos.coef_sound": 15}, status="unstable", diagnosis="time step collapsed", rows=[])]
+    t = Table(["eos.coef_sound"], lines)
+    recs = t.records()
+    assert recs[0]["WG1 crest [m]"] == 0.066 and recs[0]["WG1 crest error"] == -0.07
+    assert recs[1]["WG1 crest [m]"] is None and recs[1]["status"] == "unstable"
+    import csv
+    back = list(csv.DictReader(open(t.write_csv(tmp_path / "s.csv"))))
+    assert back[0]["WG1 crest [m]"] == "0.066" and back[1]["WG1 crest [m]"] == ""
+    import pyarrow.parquet as pq
+    pa_table = pq.read_table(t.write_parquet(tmp_path / "s.parquet")).to_pylist()
+    assert pa_table[0]["WG1 crest [m]"] == 0.066 and pa_table[1]["WG1 crest [m]"] is None
+    assert pa_table[1]["diagnosis"] == "time step collapsed"

@@ -11,7 +11,7 @@
     sphflume compare RUN_DIR RUN_DIR ... [--out DIR]                  runs of one lab case side by side
     sphflume sweep CASE_OR_SWEEP_FILE --vary KEY=V1,V2,… [--vary …] [--zip | --one-at-a-time] [--end-time T]
                  [--resolution R] [--scheme S] [--domain D] [--set KEY=VALUE …] [--out DIR]
-                 [--workers N] [--threads N] [--scheduler ADDRESS] [--no-vtk] [--parquet]
+                 [--workers N] [--threads N] [--scheduler ADDRESS] [--vtk] [--parquet]
                  [--quantity TEXT …]       a parameter study on Dask (local cores or a cluster)
     sphflume sphysics FOLDER [--case CASE] [--extract INPUT] [--out DIR] [--nb N]   a SPHysics 2D run
                  read back: frames, the case's measurements, the thesis' appendix-A extraction
@@ -102,7 +102,7 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--threads", type=int, help="CPU threads per run (default 1)")
     sw.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://10.0.0.5:8786 "
                     "(start its workers with --nthreads 1)")
-    sw.add_argument("--no-vtk", action="store_true", help="no particle frames (records only: smaller, faster)")
+    sw.add_argument("--vtk", action="store_true", help="particle frames too (default: the records only)")
     sw.add_argument("--parquet", action="store_true", help="also write sweep.parquet (needs pyarrow)")
     sw.add_argument("--quantity", action="append", metavar="TEXT",
                     help="tabulate only the report rows whose name holds TEXT (repeatable)")
@@ -288,7 +288,7 @@ def _sweep(args) -> int:
         plan.check_keys()
     try:
         table = sweep(args.case, plan=plan, out=args.out, scheduler=args.scheduler, workers=args.workers,
-                      threads=args.threads, write_vtk=False if args.no_vtk else None, parquet=args.parquet)
+                      threads=args.threads, write_vtk=args.vtk, parquet=args.parquet)
     except ImportError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

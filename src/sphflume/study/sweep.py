@@ -31,7 +31,7 @@ def sweep(case: str, vary: dict | None = None, *, plan: Plan | None = None, zip:
           one_at_a_time: bool = False,
           overrides: dict | None = None, variants: dict | None = None, end_time: float | None = None,
           out: str | Path | None = None, client=None, scheduler: str | None = None, workers: int | None = None,
-          threads: int | None = None, write_vtk: bool | None = None, quantities: list[str] | None = None,
+          threads: int | None = None, write_vtk: bool = False, quantities: list[str] | None = None,
           parquet: bool = False, progress: bool | None = None, say=None) -> Table:
     """Run a sweep and return its :class:`~sphflume.study.table.Table` (``.records()``,
     ``.to_pandas()``); the table, report and figures are written into ``out`` (default
@@ -43,7 +43,8 @@ def sweep(case: str, vary: dict | None = None, *, plan: Plan | None = None, zip:
     ``end_time`` [s]: every point's (default its case's). Where the points run: ``client`` (a
     ``distributed.Client``), else ``scheduler`` (an address), else a local cluster of
     ``workers`` processes; each point on ``threads`` cores (default 1). ``write_vtk``: particle
-    frames (default: the case's). ``quantities``: substrings of the report rows to tabulate.
+    frames too (default: records only — a sweep compares records, and frames are most of a
+    run's bytes, which a worker without the shared folder ships back). ``quantities``: substrings of the report rows to tabulate.
     ``say``: where progress lines go (default: stderr)."""
     if plan is None:
         plan = Plan(case, dict(vary or {}), zip, dict(overrides or {}), dict(variants or {}), end_time,
