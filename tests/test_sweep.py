@@ -68,6 +68,10 @@ def test_bad_input_is_refused_before_anything_runs(tmp_path):
     with pytest.raises(CaseError, match=r"scheme.cfl.*sweep point scheme.cfl=5"):
         sphflume.sweep(CASE, {"scheme.cfl": [0.2, 5]}, out=tmp_path / "s")
     assert not (tmp_path / "s").exists()
+    # and so is one the run's own checks before its first particle refuse (memory here)
+    with pytest.raises(CaseError, match=r"resolution.dx.*GiB.*sweep point resolution.dx=1e-05"):
+        sphflume.sweep(CASE, {"resolution.dx": [0.04, 1e-5]}, out=tmp_path / "s")
+    assert not (tmp_path / "s").exists()
     with pytest.raises(CaseError, match="given twice"):
         parse_vary(["scheme.cfl=0.1,0.1"])
     with pytest.raises(CaseError, match="share the folder"):
@@ -93,6 +97,14 @@ def test_a_bad_sweep_file_names_its_key(tmp_path, text, key, capsys):
     assert err.value.file == str(f) and err.value.key == key
     assert main(["sweep", str(f)]) == 2
     assert f"{f}: {key}" in capsys.readouterr().err
+
+
+def test_list_shows_the_points_and_runs_nothing(tmp_path, capsys):
+    assert main(["sweep", CASE, "--vary", "resolution.dx=0.04,0.02", "--end-time", "0.5", "--list",
+                 "--out", str(tmp_path / "s")]) == 0
+    text = capsys.readouterr().out
+    assert "resolution.dx=0.04" in text and "resolution.dx=0.02" in text and "2 sweep points" in text
+    assert not (tmp_path / "s").exists()
 
 
 def test_a_sweep_file_reads_like_the_command_line(tmp_path):

@@ -12,7 +12,7 @@
     sphflume sweep CASE_OR_SWEEP_FILE --vary KEY=V1,V2,… [--vary …] [--zip | --one-at-a-time] [--end-time T]
                  [--resolution R] [--scheme S] [--domain D] [--set KEY=VALUE …] [--out DIR]
                  [--workers N] [--threads N] [--scheduler ADDRESS] [--vtk] [--parquet]
-                 [--quantity TEXT …]       a parameter study on Dask (local cores or a cluster)
+                 [--quantity TEXT …] [--list]   a parameter study on Dask (local cores or a cluster)
     sphflume sphysics FOLDER [--case CASE] [--extract INPUT] [--out DIR] [--nb N]   a SPHysics 2D run
                  read back: frames, the case's measurements, the thesis' appendix-A extraction
 """
@@ -104,6 +104,7 @@ def _parser() -> argparse.ArgumentParser:
                     "(start its workers with --nthreads 1)")
     sw.add_argument("--vtk", action="store_true", help="particle frames too (default: the records only)")
     sw.add_argument("--parquet", action="store_true", help="also write sweep.parquet (needs pyarrow)")
+    sw.add_argument("--list", action="store_true", help="list the points (particles, estimated steps), run nothing")
     sw.add_argument("--quantity", action="append", metavar="TEXT",
                     help="tabulate only the report rows whose name holds TEXT (repeatable)")
     sp = sub.add_parser("sphysics", help="read a SPHysics 2D run (PART files, DT) back: sphflume frames, "
@@ -286,6 +287,20 @@ def _sweep(args) -> int:
         plan = Plan(args.case, parse_vary(args.vary), args.zip, parse_overrides(args.set), _variants(args),
                     args.end_time, list(args.quantity or []), one_at_a_time=args.one_at_a_time)
         plan.check_keys()
+    if args.list:
+        from rich.console import Console
+        from rich.table import Table
+
+        from sphflume.study.sweep import listing
+        rows = listing(plan)
+        t = Table(title=f"{len(rows)} sweep points (nothing run)")
+        for col in ("point", "fluid", "boundary", "h [m]", "c0 [m/s]", "end [s]", "steps ≈", "particle-steps ≈"):
+            t.add_column(col)
+        for r in rows:
+            t.add_row(r["name"], f"{r['fluid']:,}", f"{r['boundary']:,}", f"{r['h']:.4g}", f"{r['c0']:.4g}",
+                      f"{r['end_time']:g}", f"{r['steps']:,}", f"{r['steps'] * (r['fluid'] + r['boundary']):.3g}")
+        Console(width=200).print(t)
+        return 0
     try:
         table = sweep(args.case, plan=plan, out=args.out, scheduler=args.scheduler, workers=args.workers,
                       threads=args.threads, write_vtk=args.vtk, parquet=args.parquet)

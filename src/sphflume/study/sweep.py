@@ -52,7 +52,7 @@ def sweep(case: str, vary: dict | None = None, *, plan: Plan | None = None, zip:
         plan.check_keys()
     if not plan.vary:
         raise CaseError(plan.source, "vary", "nothing varied: give at least one key and its values")
-    cases = plan.cases()  # every point validated before anything runs
+    cases = checked(plan)  # every point validated before anything runs
     name = cases[0][1].name
     out = Path(out if out is not None else f"sphflume_out/sweep_{name}").absolute()
     out.mkdir(parents=True, exist_ok=True)
@@ -87,6 +87,34 @@ def sweep(case: str, vary: dict | None = None, *, plan: Plan | None = None, zip:
                   time.perf_counter() - t0, out, dict(zip=plan.zip, one_at_a_time=plan.one_at_a_time, case=plan.case))
     _write(table, plan, out, parquet)
     return table
+
+
+def checked(plan: Plan) -> list:
+    """The plan's (point, case) pairs, each case through the checks a run makes before its
+    first particle (faces, motion files, board travel, memory): a ``CaseError`` names the key
+    and the point."""
+    from sphflume.setup.preflight import preflight
+    out = plan.cases()
+    for p, c in out:
+        try:
+            preflight(c, plan.end_time)
+        except CaseError as err:
+            where = ", ".join(f"{k}={v!r}" for k, v in p.settings.items())
+            raise CaseError(err.file, err.key, f"{err.reason} (sweep point {where})") from None
+    return out
+
+
+def listing(plan: Plan) -> list[dict]:
+    """Each point's particles and an estimate of its steps, end · c0 / (CFL · h) (the acoustic
+    step; viscous and force limits only add steps), without running anything."""
+    from sphflume.simulation import check
+    rows = []
+    for p, c in checked(plan):
+        end = plan.end_time if plan.end_time is not None else c.time.end
+        k = check(c, end)
+        rows.append(dict(name=p.name, settings=p.settings, fluid=k["fluid"], boundary=k["boundary"], h=k["h"],
+                         c0=k["c0"], end_time=end, steps=int(end * k["c0"] / (c.scheme.cfl * k["h"]))))
+    return rows
 
 
 def _token(out: Path) -> str:
