@@ -90,3 +90,44 @@ def test_compare_puts_runs_side_by_side(name, tmp_path):
     (tmp_path / "other").mkdir()
     (tmp_path / "other" / "run.json").write_text('{"case": {"name": "ramsden1993"}}')
     assert main(["compare", str(tmp_path / "run"), str(tmp_path / "other"), "--out", str(tmp_path / "c2")]) == 2
+
+
+def test_hsiao_lin_crests_are_taken_from_each_gauge_level_at_rest(tmp_path):
+    """A wall treatment that holds the water 2 cm high (repulsive walls float it by ≈ h − dx/2)
+    must not read as 2 cm of crest: the report takes η from each wet gauge's level at rest. The
+    run's gauge record is replaced by a synthetic one (the still level + an offset + a sech²
+    crest of known height at each gauge, NaN on the dry seawall); its crests must come out as
+    built, with and without the offset, to 1e-8 m (the crest's sech² tail in the rest window,
+    4a·e^(−18) ≈ 4e-9 m, is read as part of the rest level)."""
+    import shutil
+    from sphflume.io.output import read_series
+    mod = experiments.get("hsiao_lin2010")
+    case = load_case("hsiao_lin2010", {"time.end": 0.1, "time.output_interval": 0.1})
+    sphflume.Simulation(case, out_dir=tmp_path / "run", progress=False).run()
+    names, _ = read_series(tmp_path / "run" / "gauges.csv")
+    xs = {q.name: q.x for q in case.gauges}
+    toe = case.solids[0].toe[0]
+    t = np.round(np.arange(0.0, 14.0 + 1e-9, 0.01), 2)
+    crest = {"WG1": 0.066, "WG3": 0.068, "WG10": 0.080}
+    rows_by_offset = {}
+    for offset in (0.0, 0.02):
+        folder = tmp_path / f"offset{offset}"
+        shutil.copytree(tmp_path / "run", folder)
+        cols = [t]
+        for n in names:
+            if xs[n] >= toe:
+                cols.append(np.full_like(t, np.nan))  # dry at rest and here throughout
+                continue
+            a = crest.get(n, 0.05)
+            t_c = round(5.0 + (xs[n] - xs["WG1"]) / 1.6, 2)  # the crest passes each gauge in turn, on a sample
+            cols.append(0.2 + offset + a / np.cosh(2.0 * (t - t_c)) ** 2)
+        np.savetxt(folder / "gauges.csv", np.column_stack(cols), delimiter=",", fmt="%.9f",
+                   header=",".join(["t"] + names), comments="")
+        _, rows, _, notes = mod.compare(Run(folder), folder)
+        rows_by_offset[offset] = {r.quantity: r.sphflume for r in rows if "crest elevation" in r.quantity}
+        if offset:
+            assert any("+20.0 mm" in n for n in notes)
+    for name, a in crest.items():
+        q = f"{name} peak crest elevation η"
+        assert rows_by_offset[0.0][q] == pytest.approx(a, abs=1e-8)
+        assert rows_by_offset[0.02][q] == pytest.approx(a, abs=1e-8)

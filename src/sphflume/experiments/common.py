@@ -45,6 +45,29 @@ def bed_z(case: Case, x):
     return np.array(out) if np.ndim(x) else out[0]
 
 
+#: The window [s] over which a wet gauge's level at rest is read: after the first settling of
+#: the particles, before any wave can reach a gauge (the board starts slowly from t = 0).
+REST_WINDOW = (0.25, 0.75)
+#: A gauge whose level at rest is further than this [m] from the still water is said so in the
+#: report (repulsive walls float the water by about h − dx/2).
+REST_NOTE = 0.001
+
+
+def rest_levels(series, names, still: float, window=REST_WINDOW) -> dict[str, float]:
+    """Each wet gauge's surface at rest [m]: the median of its record in ``window`` [s], or the
+    still-water level ``still`` where the record has no finite value there (or does not reach
+    it). A laboratory zeroes its gauges so; here it takes out the level at which the wall
+    treatment holds the water (DBC: within 0.1 mm of the still level; repulsive walls float it
+    about h − dx/2 higher, a 2 cm offset at preview), so that η is the wave's, not the wall's."""
+    inside = (series.t >= window[0]) & (series.t <= window[1])
+    out = {}
+    for n in names:
+        v = series[n][inside]
+        v = v[np.isfinite(v)]
+        out[n] = float(np.median(v)) if v.size else still
+    return out
+
+
 def density_rows(run: Run) -> list[Row]:
     """The thesis' table 6-1 check (max |ρ−ρ0|/ρ0 < 1 %, Monaghan), with the part of it the water
     has at rest at its deepest (1 + ρ0 g d/B)^(1/γ) − 1 ≈ 1/coef_sound², for scale."""

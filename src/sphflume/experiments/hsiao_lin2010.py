@@ -11,8 +11,8 @@ import numpy as np
 
 from sphflume.io.report import Figure, Row, plot_series, plot_snapshots
 from sphflume.io.results import Run, peak
-from sphflume.experiments.common import (bed_z, case_of, density_rows, draw_records, run_line, snapshot_figures,
-                                         still_water_level)
+from sphflume.experiments.common import (REST_NOTE, REST_WINDOW, bed_z, case_of, density_rows, draw_records,
+                                         rest_levels, run_line, snapshot_figures, still_water_level)
 
 CASE = "hsiao_lin2010"
 TITLE = "Hsiao & Lin (2010) — solitary wave on a seawall"
@@ -51,22 +51,24 @@ def _outlines(run: Run):
 
 
 def _aligned(run: Run):
-    """(case, still-water level, bed heights of the gauges on or behind the seawall, t of the
-    simulated crest at WG1 [s])."""
+    """(case, still-water level, the level each record is taken from — a wet gauge's own level
+    at rest, the bed under a gauge on or behind the seawall —, t of the simulated crest at WG1 [s])."""
     g = run.series("gauges")
     case = case_of(run)
     h = still_water_level(case)
     # the gauges on or behind the seawall (solids[0]) record the local depth: over the bed there
     toe = case.solids[0].toe[0]
-    bed = {q.name: float(bed_z(case, q.x)) for q in case.gauges if q.x >= toe}
-    t_wg1, _ = peak(g.t, g["WG1"] - h)
-    return case, h, bed, t_wg1
+    base = {q.name: float(bed_z(case, q.x)) for q in case.gauges if q.x >= toe}
+    base.update(rest_levels(g, [n for n in g.names if n not in base], h))
+    t_wg1, _ = peak(g.t, g["WG1"] - base["WG1"])
+    return case, h, base, t_wg1
 
 
 def records(run: Run) -> list[dict]:
     """The run's records beside the measured ones (``common.records`` groups), on the measured
     time axis t − t(crest at WG1): gauges, forces, runup."""
-    case, h, bed, t_wg1 = _aligned(run)
+    case, h, base, t_wg1 = _aligned(run)
+    bed = {q.name for q in case.gauges if q.x >= case.solids[0].toe[0]}
     g, f = run.series("gauges"), run.series("forces")
     meas = measured()
     rec_end = max(a[-1, 0] for a in meas.values())
@@ -75,7 +77,7 @@ def records(run: Run) -> list[dict]:
     for name, a in meas.items():
         gauges.append(dict(title=f"{name} (x = {x_of[name]} m)", ylabel="depth [m]" if name in bed else "η [m]",
                            xlim=(a[0, 0] - 0.5, rec_end + 0.5), ref=[(a[:, 0], a[:, 1], "measured", "k.-")],
-                           sim=(g.t - t_wg1, g[name] - bed.get(name, h))))
+                           sim=(g.t - t_wg1, g[name] - base[name])))
     ft = f.t - t_wg1
     for what, sim, meas_peak in (
             ("F_h, sampling volumes (both faces)", f["front_sampling_Fx"] + f["back_sampling_Fx"], MEASURED_FORCE["Fh"]),
@@ -103,12 +105,13 @@ def records(run: Run) -> list[dict]:
 def compare(run: Run, figdir: Path):
     """(intro lines, rows, figures, notes) of the report."""
     g = run.series("gauges")
-    case, h, BED, t_wg1 = _aligned(run)
+    case, h, base, t_wg1 = _aligned(run)
+    BED = {q.name for q in case.gauges if q.x >= case.solids[0].toe[0]}
     meas = measured()
     rows, notes = [], []
     for name, a in meas.items():
         sim_t = g.t - t_wg1
-        sim = g[name] - (BED[name] if name in BED else h)
+        sim = g[name] - base[name]
         window = (sim_t >= a[0, 0] - 0.5) & (sim_t <= a[-1, 0] + 0.5)
         _, mp = peak(a[:, 0], a[:, 1])
         _, sp = peak(sim_t[window], sim[window])
@@ -187,7 +190,14 @@ def compare(run: Run, figdir: Path):
              "Measured: the paper's Fig. 8 records as digitized by the Basilisk project (t = 0 when the "
              "crest passes WG1); the thesis' own reading of the same figure is given beside them. "
              "Forces: 148 and 40 N/m (paper, via the thesis). Thesis SPHysics: §6.1.3."]
+    off = {n: base[n] - h for n in g.names if n not in BED and abs(base[n] - h) > REST_NOTE}
     notes = [f"Simulated crest passes WG1 at t = {t_wg1:.3f} s; every record is shifted by that.",
+             f"η at a wet gauge is taken from its own level at rest (the median over t = {REST_WINDOW[0]:g}–"
+             f"{REST_WINDOW[1]:g} s), as a laboratory zeroes its gauges"
+             + (": here " + ", ".join(f"{n} {1000 * v:+.1f} mm" for n, v in off.items()) + " from the still level "
+                "(the wall treatment holds the water there; repulsive walls float it by about h − dx/2); the "
+                "depths on the seawall are from its surface and carry such an offset unzeroed."
+                if off else f" (every one within {1000 * REST_NOTE:g} mm of the still level in this run)."),
              "F_h, F_v: the fluid force on the front and back faces by the sampling-volume method "
              "(columns dx off each face, extrapolated to it), and the sum over the seawall's boundary particles.",
              "The quoted peak forces (148 N/m 'horizontal', 40 N/m 'vertical'; the thesis' 70 and 19) are "
