@@ -224,26 +224,41 @@ def test_a_worker_killed_mid_sweep_has_its_point_run_again(tmp_path, dask_cluste
 
 @pytest.mark.slow
 def test_a_stopped_sweep_resumes_without_rerunning_finished_points(tmp_path):
+    # Ctrl-C in a terminal: SIGINT to the sweep's whole process group (client and workers),
+    # while its second point runs. The workers ignore it; the client has the running point
+    # checkpoint at its next step, then exits 130. The same sweep again leaves the finished
+    # point alone, resumes the stopped one from its checkpoint and runs the one not started.
     out = tmp_path / "sweep"
     vary = {"eos.coef_sound": [10, 12, 14]}
-    first = sphflume.sweep(CASE, vary, end_time=0.2, out=out, workers=1, progress=False)
-    assert [ln["status"] for ln in first.lines] == ["completed"] * 3
-    names = [ln["name"] for ln in first.lines]
+    names = [p.name for p in Plan(CASE, vary).points()]
+    cmd = [sys.executable, "-m", "sphflume.cli", "sweep", CASE, "--vary", "eos.coef_sound=10,12,14",
+           "--end-time", "1.2", "--workers", "1", "--out", str(out)]
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    second = out / names[1]
+    deadline = time.time() + 300
+    while time.time() < deadline and proc.poll() is None:
+        if (second / "run.json").is_file() and lock_holder(second) is not None:
+            time.sleep(1.0)  # into its stepping
+            break
+        time.sleep(0.1)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=180)
+    assert proc.returncode == 130, err
+    assert "stopped by SIGINT" in err and "picks the sweep up" in err
+    first = json.loads((out / names[0] / "run.json").read_text())
+    stopped = json.loads((second / "run.json").read_text())
+    assert first["status"] == "completed"
+    assert stopped["status"] == "interrupted" and 0.0 < stopped["t_end"] < 1.2 and (second / "checkpoint.npz").is_file(), err
     stamp = (out / names[0] / "run.json").stat().st_mtime_ns
-    # the second point as a sweep stopped in the middle of it leaves it: paused, checkpointed
-    c = sphflume.load_case(CASE, {"eos.coef_sound": 12})
-    sphflume.Simulation(c, out_dir=out / names[1], end_time=0.2, threads=1, progress=False, write_vtk=False,
-                        overwrite=True).run(max_steps=50)
-    import shutil
-    shutil.rmtree(out / names[2])  # and the third not started
-    again = sphflume.sweep(CASE, vary, end_time=0.2, out=out, workers=1, progress=False)
+    again = sphflume.sweep(CASE, vary, end_time=1.2, out=out, workers=1, progress=False)
     att = {ln["name"]: ln["attempt"] for ln in again.lines}
-    assert att == {names[0]: "finished before", names[1]: "resumed from its checkpoint", names[2]: "first"}
+    assert att[names[0]] == "finished before" and att[names[1]] == "resumed from its checkpoint"
+    assert att[names[2]] in ("first", "resumed from its checkpoint")  # stopped before or just after it began
+    assert [ln["status"] for ln in again.lines] == ["completed"] * 3
     assert (out / names[0] / "run.json").stat().st_mtime_ns == stamp  # not touched
-    info = json.loads((out / names[1] / "run.json").read_text())
-    assert [s["steps"] for s in info["sittings"]][0] == 50
-    for a, b in zip(first.lines, again.lines):  # a resumed run continues bit for bit
-        assert _values(a) == _values(b)
+    info = json.loads((second / "run.json").read_text())
+    assert info["sittings"][0]["status"] == "interrupted" and info["t_end"] == pytest.approx(1.2)
+    assert info["steps"] == sum(s["steps"] for s in info["sittings"])
 
 
 @pytest.mark.slow

@@ -200,6 +200,7 @@ class Simulation:
         self.checkpoints = 0
         self.checkpoint_s = 0.0         # wall time spent writing checkpoints [s]
         self._resume: tuple[dict, dict] | None = None
+        self._stop_request: str | None = None
 
     @classmethod
     def resume(cls, folder: str | Path, end_time: float | None = None, threads: int | None = None,
@@ -229,6 +230,12 @@ class Simulation:
     def resumed_from(self) -> float | None:
         """The time [s] of the checkpoint this run continues from, or None for a new run."""
         return self._resume[1]["driver"]["t"] if self._resume is not None else None
+
+    def request_stop(self, why: str = "a stop was requested") -> None:
+        """Stop the run at the next step boundary, checkpointed (status ``interrupted``), as a
+        signal would: for a run in a thread where no signal arrives (a Dask worker's), asked from
+        another thread."""
+        self._stop_request = why
 
     # the model's state, for callbacks and scripts
     particles = property(lambda s: s.model.particles)
@@ -355,7 +362,7 @@ class Simulation:
                 with _progress(self.progress, self.case.name, self.end_time) as bar:
                     last_bar = 0.0
                     stop.defer = True
-                    while self.t < self.end_time - SAME_INSTANT:
+                    while self.t < self.end_time - SAME_INSTANT and self._stop_request is None:
                         whole = False
                         target = min([self.end_time] + [s.next_t for s in schedules])
                         gap = target - self.t
@@ -391,6 +398,10 @@ class Simulation:
                             rate = (self.steps - self._steps_start) / max(now - wall0, 1e-9)
                             bar.update(min(self.t, self.end_time), rate=f"{rate:,.0f} steps/s")
                     stop.defer = False
+                    if self._stop_request is not None and status == "completed":
+                        status = "interrupted"
+                        diagnosis = f"stopped: {self._stop_request}, at t = {self.t:.6g} s"
+                        details = {"request": self._stop_request}
                     if bar is not None:
                         bar.update(min(self.t, self.end_time), rate="")
             except Unstable as err:

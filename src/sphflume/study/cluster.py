@@ -13,6 +13,8 @@ import logging
 import os
 from dataclasses import dataclass
 
+from distributed import WorkerPlugin
+
 from sphflume.setup.case import CaseError
 
 
@@ -83,4 +85,19 @@ def open_engine(scheduler: str | None = None, workers: int | None = None, thread
     workers, threads = sizes(workers, threads)
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=logging.ERROR)
-    return Engine(Client(cluster), cluster, workers, threads)
+    client = Client(cluster)
+    client.register_plugin(_NoTerminalInterrupt(), name="sphflume-no-sigint")
+    return Engine(client, cluster, workers, threads)
+
+
+class _NoTerminalInterrupt(WorkerPlugin):
+    """A Dask worker plugin for the local cluster's workers: Ctrl-C in the terminal reaches
+    every process of the sweep; the workers ignore it, and the client stops the points cleanly
+    (each checkpoints at its next step) before it closes the cluster."""
+
+    def setup(self, worker):
+        import signal
+        import threading
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            worker.sphflume_sigint_ignored = True

@@ -19,6 +19,7 @@ import os
 import shutil
 import socket
 import tempfile
+import threading
 import time
 import traceback
 import zipfile
@@ -113,7 +114,8 @@ def _run(task: dict, folder: Path) -> dict:
             else:
                 sim = Simulation(case, out_dir=folder, end_time=end, threads=task["threads"],
                                  write_vtk=task["write_vtk"], progress=False, overwrite=how == "restart")
-            sim.run()
+            with _StopWatch(task.get("stop_event"), sim):
+                sim.run()
         except Unstable:
             pass  # recorded in run.json as unstable, with its diagnosis
         except Exception as err:  # noqa: BLE001 - a point's error is recorded; the sweep goes on
@@ -126,6 +128,48 @@ def _run(task: dict, folder: Path) -> dict:
         out["diagnosis"] = error
         out["traceback"] = tb
     return out
+
+
+class _StopWatch:
+    """While a point runs on a Dask worker, a thread that waits on the sweep's stop event (set
+    when the sweep is stopped) and then asks the run to stop at its next step, checkpointed, so
+    that the next sweep resumes it there. Outside a worker, or without an event, it does nothing."""
+
+    POLL_S = 1.0
+
+    def __init__(self, name: str | None, sim):
+        self.name, self.sim = name, sim
+        self.done = threading.Event()
+        self.thread = None
+
+    def __enter__(self):
+        if self.name is None:
+            return self
+        try:
+            from distributed import Event, get_client, get_worker
+            get_worker()
+            # made with the worker's client in the task's thread: it is then usable from the
+            # watching thread (an Event made without one is not, there)
+            event = Event(self.name, client=get_client())
+        except (ImportError, ValueError):  # not on a Dask worker
+            return self
+
+        def watch():
+            while not self.done.is_set():
+                try:
+                    if event.wait(timeout=self.POLL_S):
+                        self.sim.request_stop("the sweep was stopped")
+                        return
+                except Exception:  # noqa: BLE001 - the scheduler is gone: the run goes on alone
+                    return
+
+        self.thread = threading.Thread(target=watch, daemon=True, name="sphflume-stop-watch")
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.done.set()
+        return False
 
 
 def summary(folder: str | Path, quantities: list[str]) -> dict:

@@ -127,47 +127,81 @@ def _token(out: Path) -> str:
     return tok
 
 
+#: How long a stopped sweep waits for its running points to checkpoint and return [s].
+STOP_WAIT_S = 120.0
+
+
 def _run_all(engine, plan: Plan, todo, out: Path, token: str, write_vtk, lines: dict, say, progress) -> None:
+    """Submit the points and collect them as they finish. Stopped (Ctrl-C, SIGTERM), it sets the
+    sweep's stop event, so that every running point checkpoints at its next step and returns
+    (the next sweep resumes them), waits for them, then lets the stop go on."""
+    from distributed import Event
     client = engine.client
+    stop_name = f"sphflume-stop-{token[:8]}-{secrets.token_hex(4)}"
     futures = {}
     for p, end in todo:
         task = dict(case=plan.case, overrides=p.overrides, variants=p.variants, end_time=end, threads=engine.threads,
                     write_vtk=write_vtk, folder=str(out / p.name), token=token, quantities=plan.quantities,
-                    files=zip_folder(out / p.name))
+                    files=zip_folder(out / p.name), stop_event=stop_name)
         f = client.submit(run_point, task, key=f"sphflume-{token[:8]}-{p.name}", pure=False)
         futures[f] = p
-    failed = 0
+    state = dict(failed=0)
     with _Progress(progress, len(todo)) as bar:
         pending = set(futures)
-        while pending:
-            done = [f for f in pending if f.done()]
-            for f in done:
-                pending.discard(f)
-                p = futures[f]
-                if f.status == "finished":
-                    res = f.result()
-                    files = res.pop("files", None)
-                    if files is not None:  # the worker could not see this folder: its files came back
-                        unpack(files, out / p.name)
-                else:  # the task itself failed: its worker died too often, or it refused the folder
-                    err = f.exception()
-                    res = dict(status="failed", diagnosis=f"{type(err).__name__}: {err}", rows=[], attempt="lost")
-                lines[p.name] = res
-                failed += res.get("status") not in ("completed",)
-                say(f"  {p.name}: {res.get('status')}" + (f" ({res['diagnosis']})" if res.get("diagnosis") else "")
-                    + (f", {res['wall_s']:.0f} s" if res.get("wall_s") else "") + f" [{res.get('attempt', '')}]")
-                _save_lines(out, lines)
-            running = _running(client, {f.key for f in pending})
-            bar.update(len(todo) - len(pending), running, failed)
-            if pending:
+        try:
+            while pending:
+                _collect(futures, pending, out, lines, say, state)
+                bar.update(len(todo) - len(pending), _running(client, {f.key for f in pending}), state["failed"])
+                if pending:
+                    time.sleep(POLL_S)
+        except BaseException:  # KeyboardInterrupt, the CLI's SIGTERM: stop the points cleanly first
+            say(f"sweep stopped: the running points checkpoint and return (up to {STOP_WAIT_S:.0f} s; "
+                "stop again to leave at once); the same command picks the sweep up")
+            Event(stop_name, client=client).set()
+            running = {f.key for f in pending} & _processing(client)
+            for f in list(pending):
+                if f.key not in running:
+                    f.cancel()
+                    pending.discard(f)
+            deadline = time.time() + STOP_WAIT_S
+            while pending and time.time() < deadline:
+                _collect(futures, pending, out, lines, say, state)
                 time.sleep(POLL_S)
+            raise
+
+
+def _collect(futures: dict, pending: set, out: Path, lines: dict, say, state: dict) -> None:
+    """Take in the points that finished: their lines (and shipped files)."""
+    for f in [f for f in pending if f.done()]:
+        pending.discard(f)
+        p = futures[f]
+        if f.status == "finished":
+            res = f.result()
+            files = res.pop("files", None)
+            if files is not None:  # the worker could not see this folder: its files came back
+                unpack(files, out / p.name)
+        elif f.status == "cancelled":
+            continue
+        else:  # the task itself failed: its worker died too often, or it refused the folder
+            err = f.exception()
+            res = dict(status="failed", diagnosis=f"{type(err).__name__}: {err}", rows=[], attempt="lost")
+        lines[p.name] = res
+        state["failed"] += res.get("status") not in ("completed",)
+        say(f"  {p.name}: {res.get('status')}" + (f" ({res['diagnosis']})" if res.get("diagnosis") else "")
+            + (f", {res['wall_s']:.0f} s" if res.get("wall_s") else "") + f" [{res.get('attempt', '')}]")
+        _save_lines(out, lines)
+
+
+def _processing(client) -> set:
+    """The keys the workers are running now."""
+    try:
+        return {k for ks in client.processing().values() for k in ks}
+    except Exception:  # noqa: BLE001 - for the progress line and the stop only
+        return set()
 
 
 def _running(client, keys: set) -> int:
-    try:
-        return sum(1 for ks in client.processing().values() for k in ks if k in keys)
-    except Exception:  # noqa: BLE001 - the count is for the progress line only
-        return 0
+    return len(keys & _processing(client))
 
 
 def _save_lines(out: Path, lines: dict) -> None:
