@@ -73,7 +73,8 @@ def test_bad_input_is_refused_before_anything_runs(tmp_path):
         sphflume.sweep(CASE, {"resolution.dx": [0.04, 1e-5]}, out=tmp_path / "s")
     assert not (tmp_path / "s").exists()
     with pytest.raises(CaseError, match="given twice"):
-        parse_vary(["scheme.cfl=0.1,0.1"])
+        Plan(CASE, parse_vary(["scheme.cfl=0.1,0.1"])).points()
+    Plan(CASE, parse_vary(["scheme.cfl=0.1,0.1", "eos.coef_sound=10,12"]), zip=True).points()  # paired: fine
     with pytest.raises(CaseError, match="share the folder"):
         Plan(CASE, {"output.folder": ["a b", "a-b"]}).points()
     assert folder_name({"resolution.dx": 0.01, "scheme.kernel": "a/b"}) == "resolution.dx=0.01__scheme.kernel=a-b"
@@ -227,12 +228,16 @@ def test_a_stopped_sweep_resumes_without_rerunning_finished_points(tmp_path):
     # Ctrl-C in a terminal: SIGINT to the sweep's whole process group (client and workers),
     # while its second point runs. The workers ignore it; the client has the running point
     # checkpoint at its next step, then exits 130. The same sweep again leaves the finished
-    # point alone, resumes the stopped one from its checkpoint and runs the one not started.
+    # point alone, resumes the stopped one from its checkpoint and runs the others; of those,
+    # the last has a time-step floor above its CFL step (the watch's "time step collapsed" at
+    # its first step): it is recorded as unstable, the sweep goes on, and a third sweep runs
+    # nothing (an unstable point is a result, not rerun).
     out = tmp_path / "sweep"
-    vary = {"eos.coef_sound": [10, 12, 14]}
-    names = [p.name for p in Plan(CASE, vary).points()]
-    cmd = [sys.executable, "-m", "sphflume.cli", "sweep", CASE, "--vary", "eos.coef_sound=10,12,14",
-           "--end-time", "1.2", "--workers", "1", "--out", str(out)]
+    vary = {"eos.coef_sound": [10, 12, 14, 16], "stability.dt_min": [1e-7, 1e-7, 1e-7, 1e-2]}
+    names = [p.name for p in Plan(CASE, vary, zip=True).points()]
+    cmd = [sys.executable, "-m", "sphflume.cli", "sweep", CASE, "--vary", "eos.coef_sound=10,12,14,16",
+           "--vary", "stability.dt_min=1e-7,1e-7,1e-7,1e-2", "--zip", "--end-time", "1.2", "--workers", "1",
+           "--out", str(out)]
     proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     second = out / names[1]
     deadline = time.time() + 300
@@ -249,31 +254,20 @@ def test_a_stopped_sweep_resumes_without_rerunning_finished_points(tmp_path):
     stopped = json.loads((second / "run.json").read_text())
     assert first["status"] == "completed"
     assert stopped["status"] == "interrupted" and 0.0 < stopped["t_end"] < 1.2 and (second / "checkpoint.npz").is_file(), err
+    assert not (out / names[3]).exists()
     stamp = (out / names[0] / "run.json").stat().st_mtime_ns
-    again = sphflume.sweep(CASE, vary, end_time=1.2, out=out, workers=1, progress=False)
+    again = sphflume.sweep(CASE, vary, zip=True, end_time=1.2, out=out, workers=1, progress=False)
     att = {ln["name"]: ln["attempt"] for ln in again.lines}
     assert att[names[0]] == "finished before" and att[names[1]] == "resumed from its checkpoint"
     assert att[names[2]] in ("first", "resumed from its checkpoint")  # stopped before or just after it began
-    assert [ln["status"] for ln in again.lines] == ["completed"] * 3
+    assert [ln["status"] for ln in again.lines] == ["completed"] * 3 + ["unstable"]
+    assert "time step" in again.lines[3]["diagnosis"]
     assert (out / names[0] / "run.json").stat().st_mtime_ns == stamp  # not touched
     info = json.loads((second / "run.json").read_text())
     assert info["sittings"][0]["status"] == "interrupted" and info["t_end"] == pytest.approx(1.2)
     assert info["steps"] == sum(s["steps"] for s in info["sittings"])
-
-
-@pytest.mark.slow
-def test_an_unstable_point_is_recorded_and_the_sweep_goes_on(tmp_path):
-    # a time-step floor above the CFL step stops that point at its first step (the watch's
-    # "time step collapsed"); the other point runs to its end
-    out = tmp_path / "sweep"
-    t = sphflume.sweep(CASE, {"stability.dt_min": [1e-7, 1e-2]}, end_time=0.1, out=out, workers=1,
-                       progress=False)
-    st = {ln["settings"]["stability.dt_min"]: ln for ln in t.lines}
-    assert st[1e-7]["status"] == "completed"
-    assert st[1e-2]["status"] == "unstable" and "time step" in st[1e-2]["diagnosis"]
-    again = sphflume.sweep(CASE, {"stability.dt_min": [1e-7, 1e-2]}, end_time=0.1, out=out, workers=1,
-                           progress=False)
-    assert {ln["attempt"] for ln in again.lines} == {"finished before"}  # unstable is a result, not rerun
+    third = sphflume.sweep(CASE, vary, zip=True, end_time=1.2, out=out, workers=1, progress=False)
+    assert {ln["attempt"] for ln in third.lines} == {"finished before"}
     assert "unstable" in (out / "sweep.md").read_text()
 
 

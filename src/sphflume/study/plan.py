@@ -67,6 +67,9 @@ class Plan:
     def points(self) -> list[Point]:
         """The points, in grid order (the last key varies fastest) or paired."""
         keys = list(self.vary)
+        if not self.zip:
+            for k, v in self.vary.items():
+                _distinct(self.source, k, v)
         if self.zip and self.one_at_a_time:
             raise CaseError(self.source, "zip", "zip and one at a time are two designs: choose one")
         if self.one_at_a_time:
@@ -155,19 +158,17 @@ def parse_vary(items) -> dict:
             raise CaseError("--vary", item, "a key and values without empty entries are needed")
         if k in out:
             raise CaseError("--vary", k, "varied twice: give all its values in one --vary")
-        out[k] = _distinct("--vary", k, [parse_value(v) for v in values])
+        out[k] = [parse_value(v) for v in values]
     return out
 
 
-def _distinct(source: str, key: str, values: list) -> list:
-    if not values:
-        raise CaseError(source, key, "needs at least one value")
+def _distinct(source: str, key: str, values: list) -> None:
+    """A grid's (or one-at-a-time) values of a key must differ: the same point twice is a slip."""
     seen = []
     for v in values:
         if v in seen:
             raise CaseError(source, key, f"the value {v!r} is given twice")
         seen.append(v)
-    return values
 
 
 #: Keys of a sweep file (and what each holds).
@@ -213,9 +214,8 @@ def read_sweep_file(path: str | Path) -> Plan:
         raise CaseError(file, "vary", "required: a table of key = [values]")
     vary = _flat(vary)
     for k, v in vary.items():
-        if not isinstance(v, list):
+        if not isinstance(v, list) or not v:
             raise CaseError(file, f"vary.{k}", f"must be a list of values, got {v!r}")
-        _distinct(file, f"vary.{k}", v)
     sets = raw.get("set", {})
     if not isinstance(sets, dict):
         raise CaseError(file, "set", "must be a table of dotted case keys")
@@ -238,6 +238,10 @@ def read_sweep_file(path: str | Path) -> Plan:
         raise CaseError(file, "quantities", "must be a list of texts")
     plan = Plan(case, dict(vary), zp, _flat(sets), variants, None if end is None else float(end), qs, file, each)
     plan.check_keys()
+    try:
+        plan.points()  # the design itself: lists of one length for zip, no value twice in a grid
+    except CaseError as err:
+        raise CaseError(file, f"vary.{err.key}" if err.key in plan.vary else err.key, err.reason) from None
     return plan
 
 
