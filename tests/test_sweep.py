@@ -255,6 +255,9 @@ def test_a_stopped_sweep_resumes_without_rerunning_finished_points(tmp_path):
     assert first["status"] == "completed"
     assert stopped["status"] == "interrupted" and 0.0 < stopped["t_end"] < 1.2 and (second / "checkpoint.npz").is_file(), err
     assert not (out / names[3]).exists()
+    # the stopped sweep wrote the table of what it had
+    stopped_csv = (out / "sweep.csv").read_text()
+    assert "not run" in stopped_csv and "interrupted" in stopped_csv
     stamp = (out / names[0] / "run.json").stat().st_mtime_ns
     again = sphflume.sweep(CASE, vary, zip=True, end_time=1.2, out=out, workers=1, progress=False)
     att = {ln["name"]: ln["attempt"] for ln in again.lines}

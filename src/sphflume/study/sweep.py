@@ -72,20 +72,22 @@ def sweep(case: str, vary: dict | None = None, *, plan: Plan | None = None, zip:
         else:
             todo.append((p, end))
     say(f"sweep of {name}: {len(cases)} points, {len(lines)} finished before, {len(todo)} to run → {out}")
-    if todo:
-        engine = open_engine(scheduler, workers, threads, client)
-        try:
+    engine = open_engine(scheduler, workers, threads, client) if todo else None  # a bad address stops here
+    try:
+        if engine is not None:
             if engine.dashboard:
                 say(f"Dask dashboard: {engine.dashboard}")
             say(f"{engine.workers} Dask worker(s), {engine.threads} thread(s) per run")
             _run_all(engine, plan, todo, out, token, write_vtk, lines, say, progress)
-        finally:
-            if client is None:
-                engine.close()
-    table = Table(list(plan.vary), [dict(lines[p.name], settings=p.settings, name=p.name,
-                                         folder=str(out / p.name)) for p, _ in cases],
-                  time.perf_counter() - t0, out, dict(zip=plan.zip, one_at_a_time=plan.one_at_a_time, case=plan.case))
-    _write(table, plan, out, parquet)
+    finally:
+        if engine is not None and client is None:
+            engine.close()
+        # a stopped sweep still writes the table of what it has (the rest: "not run")
+        table = Table(list(plan.vary), [dict(lines.get(p.name, dict(status="not run", rows=[])), settings=p.settings,
+                                             name=p.name, folder=str(out / p.name)) for p, _ in cases],
+                      time.perf_counter() - t0, out, dict(zip=plan.zip, one_at_a_time=plan.one_at_a_time,
+                                                          case=plan.case))
+        _write(table, plan, out, parquet)
     return table
 
 
