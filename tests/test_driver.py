@@ -153,7 +153,8 @@ def _imports(path):
 
 def test_import_graph_flows_one_way():
     # case → particles → model → measurements → files → report: nothing reaches back up.
-    # Only the CLI and the package's API import the driver; the engine imports no measurement,
+    # Only the CLI, the package's API and the studies (sweeps: many runs, above one) import the
+    # driver; the engine imports no measurement,
     # no output and no report; the formulas import nothing of the package but formulas.
     from pathlib import Path
     root = Path(sphflume.__file__).parent
@@ -161,7 +162,10 @@ def test_import_graph_flows_one_way():
         mod = ".".join(path.relative_to(root.parent).with_suffix("").parts)
         imps = _imports(path)
         if any(i == "sphflume.simulation" or i.startswith("sphflume.simulation.") for i in imps):
-            assert mod in ("sphflume.__init__", "sphflume.cli") or mod.startswith("sphflume.experiments"), mod
+            assert mod in ("sphflume.__init__", "sphflume.cli") or mod.startswith(("sphflume.experiments",
+                                                                                   "sphflume.study")), mod
+        if not mod.startswith("sphflume.study") and mod not in ("sphflume.__init__", "sphflume.cli"):
+            assert not any(i.startswith("sphflume.study") for i in imps), mod  # nothing below a study uses it
         if mod.startswith("sphflume.engine"):
             assert not any(i.startswith(("sphflume.measure", "sphflume.io", "sphflume.experiments")) for i in imps), mod
         if mod.startswith("sphflume.physics"):
