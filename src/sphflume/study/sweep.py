@@ -225,7 +225,7 @@ def _write(table: Table, plan: Plan, out: Path, parquet: bool) -> None:
              f"{len(table.lines)} points, {len(done)} completed; this sweep's wall time {table.wall_s:.0f} s, "
              f"the points' own wall times add to {sum(walls):.0f} s.",
              "Each quantity Q is the case's report row (legend under the table): value (error against the "
-             "measurement, ✓ within its target).", f"Table for pandas: {out / 'sweep.csv'}."]
+             "measurement, ✓ within its target).", "Table for pandas: sweep.csv (and sweep.parquet with --parquet), beside this page."]
     write_report(table, out, f"Sweep: {plan.case}", intro)
 
 
