@@ -52,23 +52,24 @@ def _outlines(run: Run):
 
 def _aligned(run: Run):
     """(case, still-water level, the level each record is taken from — a wet gauge's own level
-    at rest, the bed under a gauge on or behind the seawall —, t of the simulated crest at WG1 [s])."""
+    at rest, the bed under a gauge on or behind the seawall —, the names of the latter, t of
+    the simulated crest at WG1 [s])."""
     g = run.series("gauges")
     case = case_of(run)
     h = still_water_level(case)
     # the gauges on or behind the seawall (solids[0]) record the local depth: over the bed there
     toe = case.solids[0].toe[0]
     base = {q.name: float(bed_z(case, q.x)) for q in case.gauges if q.x >= toe}
-    base.update(rest_levels(g, [n for n in g.names if n not in base], h))
+    on_structure = set(base)
+    base.update(rest_levels(g, [n for n in g.names if n not in on_structure], h))
     t_wg1, _ = peak(g.t, g["WG1"] - base["WG1"])
-    return case, h, base, t_wg1
+    return case, h, base, on_structure, t_wg1
 
 
 def records(run: Run) -> list[dict]:
     """The run's records beside the measured ones (``common.records`` groups), on the measured
     time axis t − t(crest at WG1): gauges, forces, runup."""
-    case, h, base, t_wg1 = _aligned(run)
-    bed = {q.name for q in case.gauges if q.x >= case.solids[0].toe[0]}
+    case, h, base, bed, t_wg1 = _aligned(run)
     g, f = run.series("gauges"), run.series("forces")
     meas = measured()
     rec_end = max(a[-1, 0] for a in meas.values())
@@ -105,8 +106,7 @@ def records(run: Run) -> list[dict]:
 def compare(run: Run, figdir: Path):
     """(intro lines, rows, figures, notes) of the report."""
     g = run.series("gauges")
-    case, h, base, t_wg1 = _aligned(run)
-    BED = {q.name for q in case.gauges if q.x >= case.solids[0].toe[0]}
+    case, h, base, BED, t_wg1 = _aligned(run)
     meas = measured()
     rows, notes = [], []
     for name, a in meas.items():

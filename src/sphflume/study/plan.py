@@ -35,6 +35,11 @@ class Point:
     variants: dict
     name: str
 
+    def refused(self, err: CaseError) -> CaseError:
+        """``err`` (this point's case refused) with the point's settings named in it."""
+        where = ", ".join(f"{k}={v!r}" for k, v in self.settings.items())
+        return CaseError(err.file, err.key, f"{err.reason} (sweep point {where})")
+
 
 @dataclass
 class Plan:
@@ -108,8 +113,7 @@ class Plan:
             try:
                 out.append((p, load_case(self.case, p.overrides, p.variants)))
             except CaseError as err:
-                where = ", ".join(f"{k}={v!r}" for k, v in p.settings.items())
-                raise CaseError(err.file, err.key, f"{err.reason} (sweep point {where})") from None
+                raise p.refused(err) from None
         return out
 
 

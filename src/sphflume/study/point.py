@@ -14,7 +14,6 @@ there), it runs in a folder of its own and ships the point's files back in the s
 from __future__ import annotations
 
 import io
-import json
 import os
 import shutil
 import socket
@@ -34,17 +33,13 @@ TOKEN = ".sweep-token"
 _NOT_SHIPPED = {"checkpoint.npz", "run.lock"}
 
 
-def _info(folder: Path) -> dict | None:
-    try:
-        return json.loads((folder / "run.json").read_text())
-    except (OSError, ValueError):
-        return None
-
-
 def state(folder: str | Path, end_time: float) -> str:
     """What the point's folder holds (see the module)."""
     folder = Path(folder)
-    info = _info(folder)
+    try:
+        info = Run(folder).info
+    except RunFileError:  # no run.json, or one cut short
+        info = None
     if info is None:
         if folder.is_dir() and any(e.name != "run.lock" for e in folder.iterdir()):
             return "foreign"

@@ -101,8 +101,7 @@ def checked(plan: Plan) -> list:
         try:
             preflight(c, plan.end_time)
         except CaseError as err:
-            where = ", ".join(f"{k}={v!r}" for k, v in p.settings.items())
-            raise CaseError(err.file, err.key, f"{err.reason} (sweep point {where})") from None
+            raise p.refused(err) from None
     return out
 
 
@@ -147,13 +146,13 @@ def _run_all(engine, plan: Plan, todo, out: Path, token: str, write_vtk, lines: 
                     files=zip_folder(out / p.name), stop_event=stop_name)
         f = client.submit(run_point, task, key=f"sphflume-{token[:8]}-{p.name}", pure=False)
         futures[f] = p
-    state = dict(failed=0)
+    counts = dict(failed=0)
     with _Progress(progress, len(todo)) as bar:
         pending = set(futures)
         try:
             while pending:
-                _collect(futures, pending, out, lines, say, state)
-                bar.update(len(todo) - len(pending), _running(client, {f.key for f in pending}), state["failed"])
+                _collect(futures, pending, out, lines, say, counts)
+                bar.update(len(todo) - len(pending), _running(client, {f.key for f in pending}), counts["failed"])
                 if pending:
                     time.sleep(POLL_S)
         except BaseException:  # KeyboardInterrupt, the CLI's SIGTERM: stop the points cleanly first
@@ -167,12 +166,12 @@ def _run_all(engine, plan: Plan, todo, out: Path, token: str, write_vtk, lines: 
                     pending.discard(f)
             deadline = time.time() + STOP_WAIT_S
             while pending and time.time() < deadline:
-                _collect(futures, pending, out, lines, say, state)
+                _collect(futures, pending, out, lines, say, counts)
                 time.sleep(POLL_S)
             raise
 
 
-def _collect(futures: dict, pending: set, out: Path, lines: dict, say, state: dict) -> None:
+def _collect(futures: dict, pending: set, out: Path, lines: dict, say, counts: dict) -> None:
     """Take in the points that finished: their lines (and shipped files)."""
     for f in [f for f in pending if f.done()]:
         pending.discard(f)
@@ -188,7 +187,7 @@ def _collect(futures: dict, pending: set, out: Path, lines: dict, say, state: di
             err = f.exception()
             res = dict(status="failed", diagnosis=f"{type(err).__name__}: {err}", rows=[], attempt="lost")
         lines[p.name] = res
-        state["failed"] += res.get("status") not in ("completed",)
+        counts["failed"] += res.get("status") not in ("completed",)
         say(f"  {p.name}: {res.get('status')}" + (f" ({res['diagnosis']})" if res.get("diagnosis") else "")
             + (f", {res['wall_s']:.0f} s" if res.get("wall_s") else "") + f" [{res.get('attempt', '')}]")
         _save_lines(out, lines)
