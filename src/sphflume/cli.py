@@ -15,6 +15,8 @@
                  [--quantity TEXT …] [--list]   a parameter study on Dask (local cores or a cluster)
     sphflume sphysics FOLDER [--case CASE] [--extract INPUT] [--out DIR] [--nb N]   a SPHysics 2D run
                  read back: frames, the case's measurements, the thesis' appendix-A extraction
+    sphflume remeasure RUN_DIR [--case CASE] [--out DIR] [--every K]   a finished run's frames measured
+                 again (a gauge, probe or force added after the run), at the frames' interval
 """
 from __future__ import annotations
 
@@ -107,6 +109,18 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--list", action="store_true", help="list the points (particles, estimated steps), run nothing")
     sw.add_argument("--quantity", action="append", metavar="TEXT",
                     help="tabulate only the report rows whose name holds TEXT (repeatable)")
+    rm = sub.add_parser("remeasure", help="measure a finished run's particle frames again, by its own case "
+                        "or another (a gauge, probe, force or overtopping line added after the run)")
+    rm.add_argument("run_dir", help="the run folder (with particles.pvd)")
+    rm.add_argument("--case", help="a case (built-in or TOML) with the run's particles, whose measurements to "
+                    "take (default: the run's own case)")
+    rm.add_argument("--out", help="output folder (default: RUN_DIR/remeasured)")
+    rm.add_argument("--every", type=int, default=1, help="every K-th frame (default 1)")
+    rm.add_argument("--overwrite", action="store_true", help="clear the output folder if it holds another run")
+    rm.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key of --case")
+    rm.add_argument("--resolution", help="--case's resolution variant")
+    rm.add_argument("--scheme", help="--case's scheme variant")
+    rm.add_argument("--domain", help="--case's domain variant")
     sp = sub.add_parser("sphysics", help="read a SPHysics 2D run (PART files, DT) back: sphflume frames, "
                         "a case's measurements, the thesis' appendix-A extraction")
     sp.add_argument("folder", help="the SPHysics run folder (PART_0001…, DT, matlabin)")
@@ -194,6 +208,8 @@ def _main(args) -> int:
         return _resume(args)
     if args.command == "sphysics":
         return _sphysics(args)
+    if args.command == "remeasure":
+        return _remeasure(args)
     if args.command == "sweep":
         return _sweep(args)
     case = load_case(args.case, parse_overrides(args.set), _variants(args))
@@ -254,6 +270,28 @@ def _sphysics(args) -> int:
         return 2
     print(f"{args.folder}: {run.info['frames']} frames to t = {run.info['t_end']:.4g} s → {out} "
           f"({', '.join(['frames'] + run.info['measurements'])})")
+    return 0
+
+
+def _remeasure(args) -> int:
+    from pathlib import Path
+    from sphflume.io.results import RunFileError
+    from sphflume.replay import remeasure
+    if args.every < 1:
+        print(f"error: --every: must be a whole number ≥ 1, got {args.every}", file=sys.stderr)
+        return 2
+    if args.case is None and (args.set or any(_variants(args).values())):
+        print("error: --set, --resolution, --scheme and --domain apply to --case", file=sys.stderr)
+        return 2
+    case = load_case(args.case, parse_overrides(args.set), _variants(args)) if args.case else None
+    out = args.out or str(Path(args.run_dir) / "remeasured")
+    try:
+        run = remeasure(args.run_dir, out, case=case, every=args.every, overwrite=args.overwrite)
+    except (RunFileError, ValueError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    print(f"{args.run_dir}: {run.info['frames']} frames to t = {run.info['t_end']:.4g} s measured → {out} "
+          f"({', '.join(run.info['measurements'])})")
     return 0
 
 

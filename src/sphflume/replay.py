@@ -49,6 +49,72 @@ def _eos_check(case: Case, model: Model, cols: dict, fluid: np.ndarray, path) ->
                         f"(γ = {prm.gamma:g}, ρ0 = {prm.rho0:g}): set eos.c0 = {c0:.4g}")
 
 
+def remeasure(run_dir, out_dir, case: Case | None = None, every: int = 1, overwrite: bool = False) -> Run:
+    """A finished sphflume run's particle frames measured again in the folder ``out_dir``, by the
+    measurements of ``case`` (default: the run's own case), every ``every``-th frame: a gauge, a
+    probe, a force or an overtopping line added after the run, read at the frames' interval. The
+    case must have the run's particles (spacing, geometry: its particle mass is used) and a
+    boundary treatment that a frame can give (dbc or repulsive). No frames are written: the
+    run's are there."""
+    from sphflume.experiments.common import case_of
+    run = Run(run_dir)
+    if not run.frames:
+        raise ValueError(f"{run.folder}: the run wrote no particle frames (particles.pvd) to measure")
+    case = case if case is not None else case_of(run)
+    out = RunFolder(out_dir)
+    out.claim("overwrite" if overwrite else "new")
+    info = {"status": "running", "source": {"run": str(run.folder.resolve()), "frames": len(run.frames),
+                                            "every": every},
+            "case": case.model_dump(mode="json")}
+    write_json(out / "run.json", info)
+    model = Model(case)
+    mass = model.params.mass
+
+    def frames():
+        for k in range(0, len(run.frames), every):
+            f = run.frame(k)
+            pts, v = f["points"], f["velocity"]
+            if pts.shape[0] != model.particles.n:
+                raise ValueError(f"{run.frames[k][1]}: {pts.shape[0]} particles, the case builds "
+                                 f"{model.particles.n}: not the run's resolution or geometry")
+            yield run.frames[k][0], (pts[:, 0], pts[:, 2], v[:, 0], v[:, 2], f["density"], f["type"], mass)
+
+    # the frames are the run's own: not written again (nor the board, whose record the run has)
+    return _measure_frames(model, case, out, info, frames(), {"wavemakers", "frames"})
+
+
+def _measure_frames(model: Model | None, case: Case | None, out: RunFolder, info: dict, frames, skip=(),
+                    extras=()) -> Run:
+    """Load each (t, load_frame's arguments) of ``frames`` into the model and sample the case's
+    measurements on it (none without a model: the frames' own side effects are the output);
+    run.json says how it ended, with ``extras`` among its measurements."""
+    ms = measure.build(model, case, out, skip=skip) if model is not None else []
+    direct = model is not None and any(f.method == "boundary" for f in case.forces)
+    n, t = 0, 0.0
+    try:
+        for t, state in frames:
+            n += 1
+            if model is None:
+                continue
+            x, z, vx, vz, rho, kind, mass = state
+            model.load_frame(*(np.ascontiguousarray(a, np.float64) for a in (x, z, vx, vz, rho)), kind, mass)
+            if direct:
+                model.evaluate()  # the boundary particles' reactions to this state
+            model.refresh()
+            for m in ms:
+                m.sample(model, t)
+    except BaseException as err:
+        write_json(out / "run.json", {**info, "status": "failed", "diagnosis": f"{type(err).__name__}: {err}"})
+        raise
+    finally:
+        for m in ms:
+            m.close(model, t, "completed")
+        out.release()
+    info.update(status="completed", frames=n, t_end=t, measurements=[m.name for m in ms] + list(extras))
+    write_json(out / "run.json", info)
+    return Run(out.path)
+
+
 def sphysics(folder, out_dir, case: Case | None = None, extract=None, nb: int | None = None,
              nbf: int | None = None, overwrite: bool = False) -> Run:
     """Read the SPHysics 2D run in ``folder`` into the sphflume run folder ``out_dir``: its frames,
@@ -68,49 +134,34 @@ def sphysics(folder, out_dir, case: Case | None = None, extract=None, nb: int | 
             "case": case.model_dump(mode="json") if case is not None else {"name": "sphysics"}}
     write_json(out / "run.json", info)
     model = Model(case) if case is not None else None
-    ms = measure.build(model, case, out, skip={"wavemakers"}) if case is not None else []
-    direct = case is not None and any(f.method == "boundary" for f in case.forces)
     writer = out.vtk() if case is None else None
     logs = []
     if ex is not None:
         logs = [out.csv(f"extract_Cx={c:g}.csv", extraction.column_names(ex)) for c in ex.centres()]
-    n_frames = 0
-    t = 0.0
-    try:
+
+    def frames():
+        """Each PART file as load_frame's arguments (with a case), its VTK frame written (without one)
+        and its appendix-A extraction rows logged (with an extraction input)."""
         for k, (t, cols) in enumerate(run.frames()):
             n = cols["x"].size
             kind = run.kinds(n)
             fluid = kind == FLUID
-            if model is not None:
-                if k == 0:
-                    _eos_check(case, model, cols, fluid, run.initial or run.parts[0])
-                model.load_frame(cols["x"], cols["z"], cols["u"], cols["w"], cols["rho"], kind,
-                                 float(np.median(cols["m"][fluid])))
-                if direct:
-                    model.evaluate()  # the boundary particles' reactions to this state
-                model.refresh()
-                for m in ms:
-                    m.sample(model, t)
-            else:
-                p = ParticleSet(cols["x"], cols["z"], cols["u"], cols["w"], cols["rho"], kind)
-                writer.write(t, p, cols["p"])
             part_no = k if run.initial is not None else k + 1  # 0: IPART; the extraction reads PART 1…num_part
             if ex is not None and 1 <= part_no <= ex.num_part:
                 rows = extraction.sample(ex, cols["x"][run.nb:], cols["z"][run.nb:], cols["u"][run.nb:],
                                          cols["p"][run.nb:])
                 for log, row in zip(logs, rows):
                     log.row(t, row, ".6g")
-            n_frames += 1
-    except BaseException as err:
-        write_json(out / "run.json", {**info, "status": "failed", "diagnosis": f"{type(err).__name__}: {err}"})
-        raise
+            if model is None:
+                writer.write(t, ParticleSet(cols["x"], cols["z"], cols["u"], cols["w"], cols["rho"], kind), cols["p"])
+                yield t, None
+                continue
+            if k == 0:
+                _eos_check(case, model, cols, fluid, run.initial or run.parts[0])
+            yield t, (cols["x"], cols["z"], cols["u"], cols["w"], cols["rho"], kind, float(np.median(cols["m"][fluid])))
+
+    try:
+        return _measure_frames(model, case, out, info, frames(), {"wavemakers"}, ["extraction"] * (ex is not None))
     finally:
-        for m in ms:
-            m.close(model, t, "completed")
         for log in logs:
             log.close()
-        out.release()
-    info.update(status="completed", frames=n_frames, t_end=t,
-                measurements=[m.name for m in ms] + (["extraction"] if ex is not None else []))
-    write_json(out / "run.json", info)
-    return Run(out.path)

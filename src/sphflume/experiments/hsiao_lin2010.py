@@ -52,14 +52,16 @@ def _outlines(run: Run):
 
 def _aligned(run: Run):
     """(case, still-water level, the level each record is taken from — a wet gauge's own level
-    at rest, the bed under a gauge on or behind the seawall —, the names of the latter, t of
-    the simulated crest at WG1 [s])."""
+    at rest, the bed under a gauge on or behind the seawall (0 for one reading the water's
+    thickness) —, the names of the latter, t of the simulated crest at WG1 [s])."""
     g = run.series("gauges")
     case = case_of(run)
     h = still_water_level(case)
-    # the gauges on or behind the seawall (solids[0]) record the local depth: over the bed there
+    # the gauges on or behind the seawall (solids[0]) record the local depth: the water's
+    # thickness, or the surface over the bed there
     toe = case.solids[0].toe[0]
-    base = {q.name: float(bed_z(case, q.x)) for q in case.gauges if q.x >= toe}
+    base = {q.name: 0.0 if q.reading == "thickness" else float(bed_z(case, q.x))
+            for q in case.gauges if q.x >= toe}
     on_structure = set(base)
     base.update(rest_levels(g, [n for n in g.names if n not in on_structure], h))
     t_wg1, _ = peak(g.t, g["WG1"] - base["WG1"])
@@ -191,13 +193,20 @@ def compare(run: Run, figdir: Path):
              "crest passes WG1); the thesis' own reading of the same figure is given beside them. "
              "Forces: 148 and 40 N/m (paper, via the thesis). Thesis SPHysics: §6.1.3."]
     off = {n: base[n] - h for n in g.names if n not in BED and abs(base[n] - h) > REST_NOTE}
+    thick = [q.name for q in case.gauges if q.name in BED and q.reading == "thickness"]
     notes = [f"Simulated crest passes WG1 at t = {t_wg1:.3f} s; every record is shifted by that.",
              f"η at a wet gauge is taken from its own level at rest (the median over t = {REST_WINDOW[0]:g}–"
              f"{REST_WINDOW[1]:g} s), as a laboratory zeroes its gauges"
              + (": here " + ", ".join(f"{n} {1000 * v:+.1f} mm" for n, v in off.items()) + " from the still level "
-                "(the wall treatment holds the water there; repulsive walls float it by about h − dx/2); the "
-                "depths on the seawall are from its surface and carry such an offset unzeroed."
+                "(the wall treatment holds the water there; repulsive walls float it by about h − dx/2)"
+                + ("." if len(thick) == len(BED) else "; the surface heights over the seawall carry such an "
+                   "offset unzeroed.")
                 if off else f" (every one within {1000 * REST_NOTE:g} mm of the still level in this run)."),
+             "Depths on and behind the seawall: " + (
+                 "the water's thickness over the vertical at the gauge (a wire gauge's wetted length: where the "
+                 "overtopping jet passes over air, only its water counts)" if thick else
+                 "the surface's height over the structure (where a jet passes over air, its top)")
+             + (f" for {', '.join(thick)}" if thick and len(thick) < len(BED) else "") + ".",
              "F_h, F_v: the fluid force on the front and back faces by the sampling-volume method "
              "(columns dx off each face, extrapolated to it), and the sum over the seawall's boundary particles.",
              "The quoted peak forces (148 N/m 'horizontal', 40 N/m 'vertical'; the thesis' 70 and 19) are "

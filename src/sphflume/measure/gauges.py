@@ -7,11 +7,15 @@ boundary treatment says so (mDBC) the sum runs over the boundary particles too (
 is the fluid's field extrapolated through the wall); with DBC over the fluid only. A probe with Σ Vⱼ W < 0.05 (dry)
 reads NaN. Points come from ``pressure_probes`` and from ``face_probes`` (``faces``).
 
-Wave gauges: free-surface elevation at a given x.
+Wave gauges: free-surface elevation or water thickness at a given x.
 Method: along the vertical through the gauge, the kernel-interpolated fluid fraction
 φ(z) = Σⱼ Vⱼ W(|r − rⱼ|, h) over fluid particles is 1 inside the water and falls to 0 across
 the free surface over about one smoothing length; the surface is the highest z where φ ≥ ½,
 found on a grid of spacing dz/4 and refined by linear interpolation between its two points.
+The thickness is ∫ φ dz over the whole vertical (the grid reaches a kernel support below the
+domain, so the bed cuts no particle's kernel): Σⱼ Vⱼ ∫W dz, the fluid volume per unit area over
+the gauge — the depth of a whole column, and no more than the water itself where a jet passes over
+air (the surface reading then gives the jet's top).
 """
 from __future__ import annotations
 
@@ -38,8 +42,11 @@ class WaveGauges(Measurement):
         gauges = case.gauges
         self.names = [g.name for g in gauges]
         self.x = np.array([g.x for g in gauges], float)
+        self.thickness = np.array([g.reading == "thickness" for g in gauges], bool)
         dz = case.resolution.spacing_z
         z0, z1 = case.domain.z
+        if self.thickness.any():  # a particle's kernel below the domain's floor still counts
+            z0 -= model.loops.support * model.params.h
         self.zs = np.arange(z0, z1 + 0.25 * dz, 0.25 * dz)
         nz = self.zs.size
         self.px = np.repeat(self.x, nz)
@@ -47,10 +54,14 @@ class WaveGauges(Measurement):
         self.log = folder.csv("gauges.csv", self.names)
 
     def surface(self, model) -> np.ndarray:
-        """Surface elevation [m] at every gauge now (NaN where the gauge is dry)."""
+        """Every gauge's reading now [m]: its surface elevation (NaN where it is dry) or its water
+        thickness (0 where it is dry)."""
         phi = model.interpolate(self.px, self.pz, ("fraction",))["fraction"].reshape(self.x.size, self.zs.size)
         out = np.full(self.x.size, np.nan)
         for k in range(self.x.size):
+            if self.thickness[k]:
+                out[k] = np.trapezoid(phi[k], self.zs)
+                continue
             wet = np.nonzero(phi[k] >= 0.5)[0]
             if wet.size == 0:
                 continue

@@ -853,10 +853,15 @@ class RunupGauge(_Strict):
 
 
 class WaveGauge(_Strict):
-    """Free-surface elevation at x: the highest z where the kernel-interpolated fluid fraction
-    Σ Vⱼ W(r − rⱼ) reaches 0.5."""
+    """A gauge at x. ``reading = "surface"``: the free-surface elevation, the highest z where the
+    kernel-interpolated fluid fraction φ = Σ Vⱼ W(r − rⱼ) reaches 0.5. ``"thickness"``: the
+    water's thickness over the vertical, ∫ φ dz (what a resistance or capacitance wire measures,
+    its wetted length): the depth where the column is whole, and only the water where a jet or
+    spray passes over air."""
     name: Name
     x: float
+    reading: Literal["surface", "thickness"] = Field("surface", description="surface elevation z [m] or water "
+                                                     "thickness over the vertical [m]")
 
 
 class DampingZone(_Strict):
