@@ -96,9 +96,9 @@ def test_hsiao_lin_crests_are_taken_from_each_gauge_level_at_rest(tmp_path):
     """A wall treatment that holds the water 2 cm high (repulsive walls float it by ≈ h − dx/2)
     must not read as 2 cm of crest: the report takes η from each wet gauge's level at rest. The
     run's gauge record is replaced by a synthetic one (the still level + an offset + a sech²
-    crest of known height at each gauge, NaN on the dry seawall); its crests must come out as
-    built, with and without the offset, to 1e-8 m (the crest's sech² tail in the rest window,
-    4a·e^(−18) ≈ 4e-9 m, is read as part of the rest level)."""
+    crest of known height at each gauge, a 3 cm water thickness passing over the seawall); its
+    crests must come out as built, with and without the offset, to 1e-8 m (the crest's sech²
+    tail in the rest window, 4a·e^(−18) ≈ 4e-9 m, is read as part of the rest level)."""
     import shutil
     from sphflume.io.output import read_series
     mod = experiments.get("hsiao_lin2010")
@@ -115,8 +115,8 @@ def test_hsiao_lin_crests_are_taken_from_each_gauge_level_at_rest(tmp_path):
         shutil.copytree(tmp_path / "run", folder)
         cols = [t]
         for n in names:
-            if xs[n] >= toe:
-                cols.append(np.full_like(t, np.nan))  # dry at rest and here throughout
+            if xs[n] >= toe:  # on and behind the seawall: a water thickness, dry at rest
+                cols.append(0.03 / np.cosh(4.0 * (t - 8.0)) ** 2)
                 continue
             a = crest.get(n, 0.05)
             t_c = round(5.0 + (xs[n] - xs["WG1"]) / 1.6, 2)  # the crest passes each gauge in turn, on a sample
@@ -127,6 +127,12 @@ def test_hsiao_lin_crests_are_taken_from_each_gauge_level_at_rest(tmp_path):
         rows_by_offset[offset] = {r.quantity: r.sphflume for r in rows if "crest elevation" in r.quantity}
         if offset:
             assert any("+20.0 mm" in n for n in notes)
+        # the gauges on the seawall read the water's thickness (the case says so): the depth is
+        # the record itself, not the record less the structure's height (≈ 0.21–0.26 m there)
+        depth = {r.quantity: r.sphflume for r in rows if "depth on the structure" in r.quantity}
+        assert set(depth) == {f"{n} peak depth on the structure" for n in ("WG28", "WG37", "WG40")}
+        assert all(v == pytest.approx(0.03, abs=1e-8) for v in depth.values())
+        assert any("the water's thickness over the vertical" in n for n in notes)
     for name, a in crest.items():
         q = f"{name} peak crest elevation η"
         assert rows_by_offset[0.0][q] == pytest.approx(a, abs=1e-8)

@@ -55,7 +55,8 @@ def remeasure(run_dir, out_dir, case: Case | None = None, every: int = 1, overwr
     probe, a force or an overtopping line added after the run, read at the frames' interval. The
     case must have the run's particles (spacing, geometry: its particle mass is used) and a
     boundary treatment that a frame can give (dbc or repulsive). No frames are written: the
-    run's are there."""
+    run's are there. run.json keeps the run's steps and wall time, and takes the largest density
+    variation from the frames (the run's own record has every step's)."""
     from sphflume.experiments.common import case_of
     run = Run(run_dir)
     if not run.frames:
@@ -63,20 +64,29 @@ def remeasure(run_dir, out_dir, case: Case | None = None, every: int = 1, overwr
     case = case if case is not None else case_of(run)
     out = RunFolder(out_dir)
     out.claim("overwrite" if overwrite else "new")
-    info = {"status": "running", "source": {"run": str(run.folder.resolve()), "frames": len(run.frames),
-                                            "every": every},
-            "case": case.model_dump(mode="json")}
-    write_json(out / "run.json", info)
     model = Model(case)
-    mass = model.params.mass
+    mass, rho0 = model.params.mass, model.params.rho0
+    d = model.describe()
+    # what the run recorded of itself (steps, wall time, machine) is kept; the measurements and
+    # the particles are this folder's
+    kept = {k: v for k, v in run.info.items() if k in ("steps", "wall_s", "machine", "versions", "end_time")}
+    info = {**kept, "status": "running", "case": case.model_dump(mode="json"), "particles": d["particles"],
+            "parameters": d["parameters"], "source": {"run": str(run.folder.resolve()), "run_status":
+                                                      run.info.get("status"), "frames": len(run.frames), "every": every}}
+    write_json(out / "run.json", info)
 
     def frames():
+        worst = 0.0
         for k in range(0, len(run.frames), every):
             f = run.frame(k)
             pts, v = f["points"], f["velocity"]
             if pts.shape[0] != model.particles.n:
                 raise ValueError(f"{run.frames[k][1]}: {pts.shape[0]} particles, the case builds "
                                  f"{model.particles.n}: not the run's resolution or geometry")
+            fluid = f["type"] == FLUID
+            if fluid.any():  # on the frames only: a run's own record checks every step
+                worst = max(worst, float(np.abs(f["density"][fluid] / rho0 - 1.0).max()))
+                info["max_density_variation"] = worst
             yield run.frames[k][0], (pts[:, 0], pts[:, 2], v[:, 0], v[:, 2], f["density"], f["type"], mass)
 
     # the frames are the run's own: not written again (nor the board, whose record the run has)

@@ -82,10 +82,15 @@ def density_rows(run: Run) -> list[Row]:
 def run_line(run: Run) -> str:
     """One sentence on the run: particles, spacing, variants, steps, wall time, machine."""
     i = run.info
+    src = i.get("source", {})
+    how = (f"{i['steps']} steps to t = {i['t_end']:.3g} s in {i['wall_s']:.0f} s on {i['machine']['threads']} "
+           f"thread(s) ({i['machine']['platform']})" if "steps" in i and "wall_s" in i and "machine" in i
+           else f"to t = {i['t_end']:.3g} s (steps and wall time not recorded)")
+    if "run" in src:  # measured again from a run's frames (replay.remeasure)
+        how += (f"; measured from {i.get('frames')} of its {src['frames']} particle frames ({src['run']}, "
+                f"{src.get('run_status')}): every record at the frames' interval")
     return (f"Run: {i['particles']['fluid']} fluid + {i['particles']['boundary']} boundary particles, "
-            f"dx = {i['case']['resolution']['dx']} m, variants {i['case'].get('variants', {})}, "
-            f"{i['steps']} steps to t = {i['t_end']:.3g} s in {i['wall_s']:.0f} s "
-            f"on {i['machine']['threads']} thread(s) ({i['machine']['platform']}).")
+            f"dx = {i['case']['resolution']['dx']} m, variants {i['case'].get('variants', {})}, {how}.")
 
 
 def snapshot_figures(run: Run, figdir, instants, xlim, zlim, caption: str, outlines=()) -> list:
