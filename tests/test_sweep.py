@@ -272,6 +272,13 @@ def test_a_stopped_sweep_resumes_without_rerunning_finished_points(tmp_path):
     third = sphflume.sweep(CASE, vary, zip=True, end_time=1.2, out=out, workers=1, progress=False)
     assert {ln["attempt"] for ln in third.lines} == {"finished before"}
     assert "unstable" in (out / "sweep.md").read_text()
+    # the study's wall time is its two sittings' (the stopped one, the one that finished it);
+    # the third, which ran nothing, adds none
+    sittings = json.loads((out / "sittings.json").read_text())
+    assert [st["points_submitted"] for st in sittings] == [4, 3]
+    assert sittings[0]["points_completed"] == 1 and sittings[1]["points_completed"] == 2
+    assert third.wall_s == pytest.approx(again.wall_s) == pytest.approx(sum(st["wall_s"] for st in sittings))
+    assert "in 2 sitting(s)" in (out / "sweep.md").read_text()
 
 
 def test_a_worker_that_cannot_see_the_sweep_folder_ships_the_files_back(tmp_path):

@@ -59,6 +59,7 @@ def sweep(case: str, vary: dict | None = None, *, plan: Plan | None = None, zip:
     say = say or (lambda text: print(text, file=sys.stderr))
     token = _token(out)
     t0 = time.perf_counter()
+    started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
     lines: dict[str, dict] = {}
     todo: list[tuple[Point, float]] = []
     for p, c in cases:
@@ -82,13 +83,32 @@ def sweep(case: str, vary: dict | None = None, *, plan: Plan | None = None, zip:
     finally:
         if engine is not None and client is None:
             engine.close()
+        sittings = _sittings(out, started, time.perf_counter() - t0, engine, todo, lines)
         # a stopped sweep still writes the table of what it has (the rest: "not run")
         table = Table(list(plan.vary), [dict(lines.get(p.name, dict(status="not run", rows=[])), settings=p.settings,
                                              name=p.name, folder=str(out / p.name)) for p, _ in cases],
-                      time.perf_counter() - t0, out, dict(zip=plan.zip, one_at_a_time=plan.one_at_a_time,
-                                                          case=plan.case))
+                      sum(st["wall_s"] for st in sittings), out,
+                      dict(zip=plan.zip, one_at_a_time=plan.one_at_a_time, case=plan.case, sittings=sittings))
         _write(table, plan, out, parquet)
     return table
+
+
+def _sittings(out: Path, started: str, wall: float, engine, todo, lines) -> list[dict]:
+    """The sweep's sittings (``sittings.json``), this one added if it ran any point: when it
+    started, its wall time [s], its workers × threads, the points it submitted and the completed among them. A
+    rerun that finds every point finished adds none, so the study's wall time stays its own."""
+    path = out / "sittings.json"
+    try:
+        old = json.loads(path.read_text(encoding="utf-8")) if path.is_file() else []
+    except (ValueError, OSError):
+        old = []  # damaged: this sitting starts the record again
+    if todo:
+        ran = [p.name for p, _ in todo]
+        old.append(dict(started=started, wall_s=wall, workers=getattr(engine, "workers", None),
+                        threads=getattr(engine, "threads", None), points_submitted=len(ran),
+                        points_completed=sum(lines.get(n, {}).get("status") == "completed" for n in ran)))
+        path.write_text(json.dumps(old, indent=1), encoding="utf-8")
+    return old
 
 
 def checked(plan: Plan) -> list:
@@ -221,11 +241,20 @@ def _write(table: Table, plan: Plan, out: Path, parquet: bool) -> None:
     intro = [f"Sweep of {plan.case}{design}: {vary}; shared settings "
              f"{plan.overrides or '—'}, variants {plan.variants or '—'}, end time "
              f"{plan.end_time if plan.end_time is not None else 'the case’s'}.",
-             f"{len(table.lines)} points, {len(done)} completed; this sweep's wall time {table.wall_s:.0f} s, "
+             f"{len(table.lines)} points, {len(done)} completed; {_wall_text(table.meta.get('sittings', []))}; "
              f"the points' own wall times add to {sum(walls):.0f} s.",
              "Each quantity Q is the case's report row (legend under the table): value (error against the "
              "measurement, ✓ within its target).", "Table for pandas: sweep.csv (and sweep.parquet with --parquet), beside this page."]
     write_report(table, out, f"Sweep: {plan.case}", intro)
+
+
+def _wall_text(sittings: list[dict]) -> str:
+    if not sittings:
+        return "no sitting of this sweep's is recorded (sittings.json)"
+    each = ", ".join(f"{st['wall_s']:.0f} s ({st['points_submitted']} points submitted, {st['workers']} × {st['threads']})"
+                     for st in sittings)
+    return (f"the sweep's wall time {sum(st['wall_s'] for st in sittings):.0f} s in {len(sittings)} "
+            f"sitting(s): {each}")
 
 
 class _Progress:
