@@ -262,15 +262,8 @@ def _sphysics(args) -> int:
     from sphflume.replay import sphysics
     case = load_case(args.case, parse_overrides(args.set), _variants(args)) if args.case else None
     out = args.out or str(Path(args.folder) / "sphflume")
-    try:
-        run = sphysics(args.folder, out, case=case, extract=args.extract, nb=args.nb, nbf=args.nbf,
-                       overwrite=args.overwrite)
-    except (SPHysicsError, ValueError) as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    print(f"{args.folder}: {run.info['frames']} frames to t = {run.info['t_end']:.4g} s → {out} "
-          f"({', '.join(['frames'] + run.info['measurements'])})")
-    return 0
+    return _frames_command(args.folder, out, (SPHysicsError, ValueError), ["frames"], lambda: sphysics(
+        args.folder, out, case=case, extract=args.extract, nb=args.nb, nbf=args.nbf, overwrite=args.overwrite))
 
 
 def _remeasure(args) -> int:
@@ -280,18 +273,25 @@ def _remeasure(args) -> int:
     if args.every < 1:
         print(f"error: --every: must be a whole number ≥ 1, got {args.every}", file=sys.stderr)
         return 2
-    if args.case is None and (args.set or any(_variants(args).values())):
+    if args.case is None and (args.set or _variants(args)):
         print("error: --set, --resolution, --scheme and --domain apply to --case", file=sys.stderr)
         return 2
     case = load_case(args.case, parse_overrides(args.set), _variants(args)) if args.case else None
     out = args.out or str(Path(args.run_dir) / "remeasured")
+    return _frames_command(args.run_dir, out, (RunFileError, ValueError), [], lambda: remeasure(
+        args.run_dir, out, case=case, every=args.every, overwrite=args.overwrite))
+
+
+def _frames_command(source, out, errors, written, call) -> int:
+    """Run ``call`` (frames measured into ``out``): one line on what it wrote, or the error
+    (``errors``) in one line with exit code 2."""
     try:
-        run = remeasure(args.run_dir, out, case=case, every=args.every, overwrite=args.overwrite)
-    except (RunFileError, ValueError) as err:
+        run = call()
+    except errors as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    print(f"{args.run_dir}: {run.info['frames']} frames to t = {run.info['t_end']:.4g} s measured → {out} "
-          f"({', '.join(run.info['measurements'])})")
+    print(f"{source}: {run.info['frames']} frames to t = {run.info['t_end']:.4g} s → {out} "
+          f"({', '.join(written + run.info['measurements'])})")
     return 0
 
 
