@@ -10,7 +10,7 @@ from sphflume.engine.loops import Params
 RHO0, C0, GAMMA = 1000.0, 20.0, 7.0
 B = eos.tait_b(RHO0, C0, GAMMA)
 PRM = Params(h=0.013, mass=0.1, rho0=RHO0, b=B, gamma=GAMMA, c0=C0, g=9.81, alpha=0.0, nu=1e-6,
-             eta2=1.7e-6, delta=0.0, cs_sps=0.12, ci_sps=0.0066, dp=0.01, r2max=6.76e-4, beta=1.2)
+             eta2=1.7e-6, delta=0.0, cs_sps=0.12, ci_sps=0.0066, dp=0.01, r2max=6.76e-4, beta=1.2, wall_visc=1.0)
 Z6 = (0.0,) * 6
 
 

@@ -174,3 +174,41 @@ def test_mdbc_vertical_wall_force_and_weight(tmp_out):
     m = a[a[:, 0] >= 0.4].mean(axis=0)
     assert abs(m[1] / (0.5 * RHO_G * d * d) - 1) < 0.02
     assert abs(-(m[2] + m[4]) / (sim.fluid_mass() * 9.81) - 1) < 0.01
+
+
+@pytest.mark.parametrize("bc", ["dbc", "mdbc"])
+def test_wall_viscosity_scales_the_walls_viscous_term_only(bc):
+    # a 0.1 m layer sliding at 0.5 m/s over a flat bed, one force evaluation: the bed's horizontal
+    # force is the wall's viscous drag alone (the layer and the bed's lattice are symmetric about
+    # x = 1 m, so their pressure terms cancel along x to round-off), so it is φ times the no-slip
+    # wall's; free-slip (φ = 0) leaves no drag; and the fluid feels the opposite of what the bed
+    # feels (the pair terms are each other's reactions), whatever φ. mDBC with its no-slip wall
+    # velocity (its free-slip one already shows the fluid no shear)
+    from sphflume.engine.model import Model
+    drag = {}
+    for phi in (1.0, 0.5, 0.0):
+        case = make_case(domain=dict(x=[0.0, 2.0], z=[0.0, 0.5]), resolution=dict(dx=0.02, coef_dx=2.0),
+                         eos=dict(coef_sound=10.0, depth=0.1), scheme=dict(boundary=bc, wall_viscosity=phi,
+                                                                               **({"wall_velocity": "no_slip"} if bc == "mdbc" else {})),
+                         fluid_regions=[dict(type="box", x=[0.6, 1.4], z=[0.0, 0.1])],
+                         solids=[dict(type="tank", x=[0.0, 2.0], z=[0.0, 0.5], walls=["bottom"])])
+        model = Model(case)
+        p = model.particles
+        fluid = p.kind == FLUID
+        p.vx[fluid] = 0.5
+        model.moved()
+        model.evaluate()
+        fx, fz = model.solid_force(0)
+        drag[phi] = fx
+        m = model.params.mass
+        fluid = model.particles.kind == FLUID  # the evaluation sorted the particles
+        if bc == "dbc":  # mDBC's wall particles are not the reaction's carriers (the wall rule is its own)
+            assert m * model.rates.ax[fluid].sum() == pytest.approx(-fx, abs=1e-9 * abs(fz))
+    assert drag[1.0] > 0.01 * 78.0  # dragged along (3.8 N/m DBC, 7.7 mDBC; the layer weighs 78 N/m)
+    assert drag[0.5] == pytest.approx(0.5 * drag[1.0], rel=1e-9)
+    assert abs(drag[0.0]) < 1e-9 * 78.0
+
+
+def test_wall_viscosity_is_refused_where_it_cannot_act():
+    with pytest.raises(CaseError, match="wall_viscosity"):
+        make_case(scheme=dict(boundary="repulsive", wall_viscosity=0.0))

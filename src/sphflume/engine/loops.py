@@ -34,7 +34,7 @@ OPTS = dict(error_model="numpy", nogil=True, fastmath={"arcp", "contract", "reas
 #: Constants of a run, computed once (all SI): h, particle mass, ρ0, B, γ, c0, g, α, ν,
 #: η² = 0.01h², δ, Smagorinsky Cs, blending CI, Δ = particle spacing, (support·h)², the Riemann
 #: solver's slope limiter β.
-Params = namedtuple("Params", "h mass rho0 b gamma c0 g alpha nu eta2 delta cs_sps ci_sps dp r2max beta")
+Params = namedtuple("Params", "h mass rho0 b gamma c0 g alpha nu eta2 delta cs_sps ci_sps dp r2max beta wall_visc")
 
 #: det of the gradient-correction matrix (1 for a full support) below which a particle's
 #: corrected gradient is not trusted (a free-surface or isolated particle) and taken as zero:
@@ -199,9 +199,12 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         else:
             sx = sz = 0.0
         m = prm.mass
+        mv = m
         if kind[j] == FLUID:
             drc += diff_pair(prm, rhoi, rhoj, dz, r2, ir2, fw, volj)
-        return m * px, m * pz, m * (vxa + sx), m * (vza + sz), drc, cv_rate(h, dvx, dvz, dx, dz, ir2), fw * volj
+        else:
+            mv = m * prm.wall_visc  # the wall's share of the viscous term (1: no-slip, 0: free-slip)
+        return m * px, m * pz, mv * (vxa + sx), mv * (vza + sz), drc, cv_rate(h, dvx, dvz, dx, dz, ir2), fw * volj
 
     if correction == "none":
         @nb.njit(inline="always", **OPTS)
@@ -283,8 +286,9 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         dr += drc
         vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rho[j], ci, cs[j])
         m = prm.mass
-        fx += m * (px + vxa)
-        fz += m * (pz + vza)
+        mv = m * prm.wall_visc  # the reaction to the fluid's scaled viscous term
+        fx += m * px + mv * vxa
+        fz += m * pz + mv * vza
         return dr, fx, fz
 
     boundary_walk = neighbour_walk(boundary_visit, True)

@@ -107,7 +107,7 @@ class Model:
             c0=self.c0, g=fl.gravity, alpha=sch.alpha_value, nu=fl.nu, eta2=0.01 * h * h,
             delta=sch.delta_value if sch.density_diffusion != "none" else 0.0,
             cs_sps=sch.smagorinsky, ci_sps=sch.blending, dp=min(res.dx, res.spacing_z),
-            r2max=(self.loops.support * h) ** 2, beta=sch.beta_value)
+            r2max=(self.loops.support * h) ** 2, beta=sch.beta_value, wall_visc=sch.wall_viscosity)
         self.boundary.setup(self, built)
         self.guard = Guard(walls.obstacles(case, self.layers), min(res.dx, res.spacing_z)) \
             if sch.no_penetration else None

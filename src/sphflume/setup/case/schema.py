@@ -202,6 +202,9 @@ class Scheme(_Strict):
                           "density is extrapolated from a ghost node in the fluid (English et al. 2021)")
     wall_velocity: Literal["wall", "free_slip", "no_slip"] = Field(
         "free_slip", description="mDBC: the velocity fixed walls show the fluid (mdbc.SLIP_MODES)")
+    wall_viscosity: float = Field(1.0, ge=0, le=1, description="factor φ on the viscous term between fluid "
+                                  "and wall particles (DualSPHysics' ViscoBoundFactor): 1 (default) a no-slip "
+                                  "wall, 0 a free-slip one (the wall's pressure still holds the fluid off it)")
     no_penetration: bool = Field(True, description="put a fluid particle a step carried into a solid back "
                                  "in front of the wall and stop its motion into it (engine.guard)")
     precision: Literal["float64", "float32"] = "float64"
@@ -237,6 +240,9 @@ class Scheme(_Strict):
             raise ValueError(f"alpha applies to viscosity = 'artificial' only, not '{self.viscosity}'")
         if self.delta is not None and self.density_diffusion == "none":
             raise ValueError("delta applies only when density_diffusion is 'molteni' or 'fourtakas'")
+        if self.wall_viscosity != 1.0 and self.boundary == "repulsive":
+            raise ValueError("wall_viscosity scales the viscous term with wall particles; repulsive walls "
+                             "keep their particles out of the sums: it applies to dbc and mdbc")
         return self
 
     @property
