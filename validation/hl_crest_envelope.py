@@ -38,6 +38,9 @@ def main():
     # gauges only: the envelope needs nothing else of the case's measurements
     raw.update(gauges=[dict(name=f"E{x:g}", x=float(x)) for x in xs], face_probes=[], pressure_probes=[],
                forces=[], velocity_profiles=[], overtopping=[], runup=[])
+    # the gauges read the fluid alone: an mDBC run's frames are measured as DBC (a frame has no
+    # ghost nodes for mDBC's rows, and none is needed here)
+    raw["scheme"] = dict(raw["scheme"], boundary="dbc")
     out = Path(a.run).parent / f"{Path(a.run).name}_envelope"
     remeasure(a.run, out, case=case_from_dict(raw, "crest envelope"), every=a.every, overwrite=True)
     names, d = read_series(out / "gauges.csv")
