@@ -24,8 +24,12 @@ def test_preview_runs_and_every_probe_is_plausible(name, tmp_path):
     assert res.info["status"] == "completed"
     run = Run(tmp_path)
     g = run.series("gauges")
+    thickness = {q.name for q in case.gauges if q.reading == "thickness"}
     for n in g.names:
         z = g[n]
+        if n in thickness:  # the water over a gauge on the dry seawall: none, to a few mm of the
+            assert np.all((z >= 0.0) & (z < 0.012)), (n, z.min(), z.max())  # kernel's reach
+            continue
         # wet gauges read the still water to a few mm at t ≤ 0.25 s (the wave has not arrived;
         # the dam-break bore of esteban2008 has not reached its gauges); dry ones read NaN
         wet = np.isfinite(z)
