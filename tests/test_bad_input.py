@@ -46,6 +46,9 @@ MUTATIONS = [
     ("hsiao_lin2010", {"wavemakers.0.wave_height": 0.17},
      "wavemakers[0]", "wave_height/depth"),
     ("hsiao_lin2010", {"resolution.dx": 1.0e-5}, "resolution.dx", "GiB"),
+    # a domain far larger than its water: the neighbour grid, not the particles, would not fit
+    # (found by the fuzz test: it died allocating 11.6 TiB of grid for 6,518 particles)
+    ("hsiao_lin2010", {"domain.x": [0.0, 1.0e9]}, "domain", "neighbour grid"),
     ("hsiao_lin2010", {"output.folder": ""}, "output.folder", "at least 1 character"),
 ]
 

@@ -72,6 +72,11 @@ def build_particles(case: Case, support: float, b: float):
     surfaces = []  # (x range, level) for the boundary densities
     for k, region in enumerate(case.fluid_regions):
         key = f"fluid_regions[{k}]"
+        (rx0, rx1), (rz0, rz1) = region.extent(case)
+        # refused before its lattice is made: a region vastly beyond the domain (a slip of a few
+        # digits) would be billions of points before the check below could see them
+        if rx0 < dx0 - 1.0 or rx1 > dx1 + 1.0 or rz0 < dz0 - 1.0 or rz1 > dz1 + 1.0:
+            raise CaseError(file, key, f"fluid lies outside the domain x={list(case.domain.x)}, z={list(case.domain.z)}")
         I, J, X, Z, top = region.lattice_points(lat, case)
         if X.size == 0:
             raise CaseError(file, key, "region holds no particle at this resolution")

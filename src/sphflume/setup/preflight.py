@@ -78,6 +78,15 @@ def check_memory(case: Case, force: bool = False) -> tuple[int, int]:
                         f"about {nf + nb:,} particles at dx = {case.resolution.dx:g} m would need "
                         f"about {need / 2**30:.3g} GiB; this machine has {have / 2**30:.3g} GiB available "
                         "(a coarser dx, or --force to try anyway)")
+    # the neighbour grid spans the domain in cells of one kernel support (≥ 2h), 4 bytes each and
+    # their padding: a domain vastly larger than its water (a typing slip in domain.x) needs it all
+    (x0, x1), (z0, z1) = case.domain.x, case.domain.z
+    cell = 2.0 * case.resolution.h
+    grid = 4.0 * ((x1 - x0) / cell + 4) * ((z1 - z0) / cell + 4)
+    if grid > 0.8 * have and not force:
+        raise CaseError(case.source, "domain", f"the domain {x1 - x0:.4g} m × {z1 - z0:.4g} m in cells of "
+                        f"{cell:.3g} m would need about {grid / 2**30:.3g} GiB for its neighbour grid; this "
+                        f"machine has {have / 2**30:.3g} GiB available (is domain.x or domain.z right?)")
     return nf, nb
 
 
