@@ -5,7 +5,8 @@ flume, read from a finished run's particle frames (``replay.remeasure``) by gaug
     python validation/hl_crest_envelope.py RUN [--step 0.25] [--every 1]
 
 Prints the crest height (each gauge's highest η above its own level at rest) against the
-board's target H and the measured crests at WG1/WG3/WG10, and writes RUN/../<run>_envelope.csv.
+board's target H and the measured crests at WG1/WG3/WG10; the gauges and envelope.csv go to the
+folder <RUN>_envelope beside the run.
 The frames' interval (0.05 s in the built-in cases) samples a passing crest six times or more:
 its peak is read within 1 % (sech² over half an interval, κcΔt/2 ≈ 0.1).
 """
@@ -15,8 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from sphflume.experiments import hsiao_lin2010 as hl
-from sphflume.experiments.common import REST_WINDOW, case_of, still_water_level
-from sphflume.io.output import read_series
+from sphflume.experiments.common import case_of, rest_levels, still_water_level
 from sphflume.io.results import Run, peak
 from sphflume.replay import remeasure
 from sphflume.setup.case import case_from_dict
@@ -42,13 +42,12 @@ def main():
     # ghost nodes for mDBC's rows, and none is needed here)
     raw["scheme"] = dict(raw["scheme"], boundary="dbc")
     out = Path(a.run).parent / f"{Path(a.run).name}_envelope"
-    remeasure(a.run, out, case=case_from_dict(raw, "crest envelope"), every=a.every, overwrite=True)
-    names, d = read_series(out / "gauges.csv")
-    t = d[:, 0]
+    g = remeasure(a.run, out, case=case_from_dict(raw, "crest envelope"), every=a.every,
+                  overwrite=True).series("gauges")
+    t = g.t
     h = still_water_level(case)
-    inside = (t >= REST_WINDOW[0]) & (t <= REST_WINDOW[1])
-    rest = {n: float(np.nanmedian(d[inside, 1 + k])) for k, n in enumerate(names)}
-    crest = np.array([peak(t, d[:, 1 + k] - rest[n])[1] for k, n in enumerate(names)])
+    rest = rest_levels(g, g.names, h)  # each gauge's level at rest, as the lab report takes it
+    crest = np.array([peak(t, g[n] - rest[n])[1] for n in g.names])
     H = board.wave_height
     rows = np.column_stack([xs, xs - board.x, crest, crest / H - 1])
     np.savetxt(out / "envelope.csv", rows, delimiter=",", header="x,distance_from_board,crest,crest_vs_H",
