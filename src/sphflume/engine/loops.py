@@ -143,12 +143,13 @@ def pressure_field(prm, rho, p):
 
 @lru_cache(maxsize=None)
 def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_name: str = "none",
-          boundary_in_sums: bool = True, correction: str = "none"):
+          boundary_in_sums: bool = True, correction: str = "none", wall_viscosity_scaled: bool = False):
     """Compile the loops of one scheme. Returns a namespace with ``interact``, ``sps_pass``,
     ``gradient_pass``, ``filter_pass``, ``fraction``, ``interpolate_linear``, ``mdbc_pass`` and
     the kernel's ``support``. Without ``boundary_in_sums`` (repulsive walls) the fluid's sums
     skip the boundary particles and those get no rates. ``correction`` (none, kernel, gradient)
-    corrects the pressure term's kernel gradient (thesis §3.3.4)."""
+    corrects the pressure term's kernel gradient (thesis §3.3.4). ``wall_viscosity_scaled``:
+    the viscous term of fluid–wall pairs is scaled by ``Params.wall_visc`` (off: compiled away)."""
     kmod = kernels.get(kernel_name)
     vmod = viscosity.get(viscosity_name)
     dmod = diffusion.get(diffusion_name)
@@ -202,7 +203,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         mv = m
         if kind[j] == FLUID:
             drc += diff_pair(prm, rhoi, rhoj, dz, r2, ir2, fw, volj)
-        else:
+        elif wall_viscosity_scaled:  # a compile-time constant: no cost where φ = 1
             mv = m * prm.wall_visc  # the wall's share of the viscous term (1: no-slip, 0: free-slip)
         return m * px, m * pz, mv * (vxa + sx), mv * (vza + sz), drc, cv_rate(h, dvx, dvz, dx, dz, ir2), fw * volj
 
@@ -286,9 +287,13 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         dr += drc
         vxa, vza = visc_pair(prm, dvx, dvz, dx, dz, r2, ir2, fw, rhoi, rho[j], ci, cs[j])
         m = prm.mass
-        mv = m * prm.wall_visc  # the reaction to the fluid's scaled viscous term
-        fx += m * px + mv * vxa
-        fz += m * pz + mv * vza
+        if wall_viscosity_scaled:  # the reaction to the fluid's scaled viscous term
+            mv = m * prm.wall_visc
+            fx += m * px + mv * vxa
+            fz += m * pz + mv * vza
+        else:
+            fx += m * (px + vxa)
+            fz += m * (pz + vza)
         return dr, fx, fz
 
     boundary_walk = neighbour_walk(boundary_visit, True)

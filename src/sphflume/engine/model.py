@@ -78,7 +78,7 @@ class Model:
         sch, fl, res = case.scheme, case.fluid, case.resolution
         self.boundary = boundaries.get(sch)
         self.loops = loops.build(sch.kernel, sch.viscosity, sch.density_diffusion, sch.riemann,
-                                 self.boundary.in_sums, sch.kernel_correction)
+                                 self.boundary.in_sums, sch.kernel_correction, sch.wall_viscosity != 1.0)
         self.c0 = speed_of_sound(case)
         b = eos.tait_b(fl.rho0, self.c0, fl.gamma)
         built = geometry.build_particles(case, self.loops.support, b)
