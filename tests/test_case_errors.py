@@ -43,6 +43,8 @@ CASES = [
     ("negative_density", "rho0 = 1000.0", "rho0 = -1.0", "fluid.rho0", "greater than 0"),
     ("unknown_kernel", 'kernel = "wendland_c2"', 'kernel = "gaussian9"', "scheme.kernel", "gaussian9"),
     ("unknown_viscosity", 'viscosity = "artificial"', 'viscosity = "magic"', "scheme.viscosity", "magic"),
+    ("unknown_tension", 'kernel = "wendland_c2"', 'kernel = "wendland_c2"\nfluid_tension = "surface"',
+     "scheme.fluid_tension", "interior"),
     ("alpha_with_laminar", 'viscosity = "artificial"', 'viscosity = "laminar"', "scheme", "alpha applies"),
     ("cfl_too_big", 'kernel = "wendland_c2"', 'kernel = "wendland_c2"\ncfl = 3.0', "scheme.cfl", "less than or equal"),
     ("both_h_rules", "coef_dx = 1.4", "coef_dx = 1.4\ncoef_h = 0.9", "resolution", "exactly one"),

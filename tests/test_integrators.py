@@ -44,7 +44,7 @@ class _Oscillator:
             drho = np.zeros(n)
         self.rates = R()
         self.boundary = self._Boundary()
-        self.fluid_floor = -math.inf  # scheme.fluid_tension = true: no floor on the fluid
+        self.fluid_floor = np.full(n, -math.inf)  # scheme.fluid_tension = true: no floor on the fluid
         self.dt = dt
         self.evaluations = 0
         integrator.init_state(self.particles)
@@ -115,20 +115,39 @@ def test_fluid_tension_false_keeps_a_stretched_block_at_rho0(tmp_path, integrato
     # a block of water pulled apart, u = 2 (x − 0.5) (∇·u = 2/s): continuity lowers its density
     # as dρ/dt = −2ρ, to about 0.97 ρ0 after 0.02 s (it starts ≤ 1 % above ρ0, hydrostatic).
     # With scheme.fluid_tension = false every integrator keeps every fluid particle at ρ0 or
-    # above at every step; by default the density falls (the floor is not applied)
+    # above at every step; by default the density falls (the floor is not applied). With
+    # "interior" the particles of the free surface (the block's top row and its two sides, all
+    # at ∇·r ≈ 1) keep ρ ≥ ρ0 while those inside, 4 spacings or more from the air, fall as by
+    # default (below 0.99 ρ0)
+    level, x0, x1 = 0.3, 0.3, 0.7
     lows = {}
-    for tension in (True, False):
+    for tension in (True, False, "interior"):
         case = make_case(scheme=dict(integrator=integrator, fluid_tension=tension),
-                         fluid_regions=[dict(type="still_water", level=0.3, x=[0.3, 0.7])],
+                         fluid_regions=[dict(type="still_water", level=level, x=[x0, x1])],
                          time=dict(end=0.02, output_interval=0.02))
         sim = sphflume.Simulation(case, out_dir=tmp_path / f"{integrator}_{tension}", write_vtk=False,
                                   progress=False)
         p = sim.particles
+        dx = case.resolution.dx
         fl = p.kind == FLUID
         p.vx[fl] = 2.0 * (p.x[fl] - 0.5)
-        rho_min = []
-        sim.add_callback(lambda s: rho_min.append(float(s.particles.rho[s.particles.kind == FLUID].min())), 0.002)
+        # the free surface by particle id: the top row and the two outer columns at the start
+        # (the stretching moves them apart, it does not bury them)
+        edge = fl & ((p.z > level - dx) | (p.x < x0 + dx) | (p.x > x1 - dx))
+        inner = fl & (p.z < level - 4 * dx) & (p.x > x0 + 4 * dx) & (p.x < x1 - 4 * dx)
+        edge_ids, inner_ids = set(p.pid[edge].tolist()), set(p.pid[inner].tolist())
+        rows = {"all": [], "edge": [], "inner": []}
+
+        def sample(s):
+            q = s.particles
+            f = q.kind == FLUID
+            rows["all"].append(float(q.rho[f].min()))
+            rows["edge"].append(float(q.rho[np.isin(q.pid, list(edge_ids))].min()))
+            rows["inner"].append(float(q.rho[np.isin(q.pid, list(inner_ids))].min()))
+        sim.add_callback(sample, 0.002)
         sim.run()
-        lows[tension] = min(rho_min)
-    assert lows[True] < 0.99 * 1000.0, lows
-    assert lows[False] >= 1000.0, lows
+        lows[tension] = {k: min(v) for k, v in rows.items()}
+    assert lows[True]["all"] < 0.99 * RHO0, lows
+    assert lows[False]["all"] >= RHO0, lows
+    assert lows["interior"]["edge"] >= RHO0, lows
+    assert lows["interior"]["inner"] < 0.99 * RHO0, lows

@@ -8,7 +8,8 @@ step into the step taken (shortened to land exactly on a sampling instant or the
 
 Boundary particles integrate density only, kept at or above the boundary treatment's
 ``density_floor`` (DBC: ρ0, so a wall never pulls fluid onto it; mDBC: none); fluid particles
-at or above ρ0 only where ``scheme.fluid_tension`` is false (``Model.fluid_floor``). Fixed ones keep
+at or above their own floor ``Model.fluid_floor[i]``: ρ0 where ``scheme.fluid_tension`` forbids
+tension there (everywhere, or at the free surface only), else −∞. Fixed ones keep
 their place; moving ones (wavemaker boards) are put where their law says after every position
 update.
 """
@@ -41,7 +42,7 @@ def _verlet_update(f, kind, ax, az, drho, dt, euler, rho_floor, fluid_floor):
         if kind[i] != FLUID:
             f[RHO, i] = max(rn, rho_floor)
         else:
-            f[RHO, i] = fluid_floor if rn < fluid_floor else rn  # NaN stays NaN (the watch sees it)
+            f[RHO, i] = fluid_floor[i] if rn < fluid_floor[i] else rn  # NaN stays NaN (the watch sees it)
             if euler:
                 vxn = f[VX, i] + dt * ax[i]
                 vzn = f[VZ, i] + dt * az[i]
@@ -67,7 +68,7 @@ def _symplectic_predict(f, kind, ax, az, drho, dt, rho_floor, fluid_floor):
         if kind[i] != FLUID:
             f[RHO, i] = max(rn, rho_floor)
         else:
-            f[RHO, i] = fluid_floor if rn < fluid_floor else rn  # NaN stays NaN (the watch sees it)
+            f[RHO, i] = fluid_floor[i] if rn < fluid_floor[i] else rn  # NaN stays NaN (the watch sees it)
             f[X, i] += half * f[VX, i]
             f[Z, i] += half * f[VZ, i]
             f[VX, i] += half * ax[i]
@@ -84,7 +85,7 @@ def _symplectic_correct(f, kind, ax, az, drho, dt, rho_floor, fluid_floor):
         if kind[i] != FLUID:
             f[RHO, i] = max(rn, rho_floor)
         else:
-            f[RHO, i] = fluid_floor if rn < fluid_floor else rn  # NaN stays NaN (the watch sees it)
+            f[RHO, i] = fluid_floor[i] if rn < fluid_floor[i] else rn  # NaN stays NaN (the watch sees it)
             vxn = f[E2, i] + dt * ax[i]
             vzn = f[E3, i] + dt * az[i]
             f[X, i] += half * vxn
@@ -102,7 +103,7 @@ def _midpoint_correct(f, kind, ax, az, drho, dt, rho_floor, fluid_floor):
         if kind[i] != FLUID:
             f[RHO, i] = max(rn, rho_floor)
         else:
-            f[RHO, i] = fluid_floor if rn < fluid_floor else rn  # NaN stays NaN (the watch sees it)
+            f[RHO, i] = fluid_floor[i] if rn < fluid_floor[i] else rn  # NaN stays NaN (the watch sees it)
             f[X, i] = f[E0, i] + dt * f[VX, i]
             f[Z, i] = f[E1, i] + dt * f[VZ, i]
             f[VX, i] = f[E2, i] + dt * ax[i]
@@ -122,7 +123,7 @@ def _beeman_predict(f, kind, ax, az, drho, dt, first, rho_floor, fluid_floor):
         if kind[i] != FLUID:
             f[RHO, i] = max(rn, rho_floor)
         else:
-            f[RHO, i] = fluid_floor if rn < fluid_floor else rn  # NaN stays NaN (the watch sees it)
+            f[RHO, i] = fluid_floor[i] if rn < fluid_floor[i] else rn  # NaN stays NaN (the watch sees it)
             c = dt * dt / 6.0
             f[X, i] += dt * f[VX, i] + c * (4.0 * ax[i] - f[E5, i])
             f[Z, i] += dt * f[VZ, i] + c * (4.0 * az[i] - f[E6, i])
@@ -140,7 +141,7 @@ def _beeman_correct(f, kind, ax, az, drho, dt, rho_floor, fluid_floor):
         if kind[i] != FLUID:
             f[RHO, i] = max(rn, rho_floor)
         else:
-            f[RHO, i] = fluid_floor if rn < fluid_floor else rn  # NaN stays NaN (the watch sees it)
+            f[RHO, i] = fluid_floor[i] if rn < fluid_floor[i] else rn  # NaN stays NaN (the watch sees it)
             c = dt * dt / 6.0
             f[X, i] = f[E0, i] + dt * f[E2, i] + c * (2.0 * f[E8, i] + ax[i])
             f[Z, i] = f[E1, i] + dt * f[E3, i] + c * (2.0 * f[E9, i] + az[i])
@@ -169,9 +170,9 @@ def move_boards(f, kind, body, disp_x, disp_z, vel_x, vel_z, theta, omega, hinge
             f[VZ, i] = vel_z[b] + omega[b] * rx
 
 
-def _floors(model) -> tuple[float, float]:
-    """The density floors [kg/m³]: the boundary treatment's for its particles, and the fluid's
-    (ρ0 with ``scheme.fluid_tension = false``, else −∞: no floor)."""
+def _floors(model):
+    """The density floors [kg/m³]: the boundary treatment's for its particles, and each fluid
+    particle's (an array: ρ0 where ``scheme.fluid_tension`` forbids tension, else −∞)."""
     return model.boundary.density_floor, model.fluid_floor
 
 

@@ -70,6 +70,14 @@ def _shift_all(x, z, vx, vz, kind, sh, a_coef, h, dt, div_min):
             z[i] += dz
 
 
+@numba.njit(parallel=True, cache=True)
+def _floor_at_surface(kind, divr, div_min, rho0, floor):
+    """floor [kg/m³] = ρ0 for a fluid particle at the free surface (∇·r < div_min: its pressure
+    may not go below the air's), −∞ elsewhere."""
+    for i in numba.prange(kind.size):
+        floor[i] = rho0 if kind[i] == FLUID and divr[i] < div_min else -math.inf
+
+
 class Model:
     """The particles of a validated case and the operations on them (module docstring)."""
 
@@ -108,8 +116,8 @@ class Model:
             delta=sch.delta_value if sch.density_diffusion != "none" else 0.0,
             cs_sps=sch.smagorinsky, ci_sps=sch.blending, dp=min(res.dx, res.spacing_z),
             r2max=(self.loops.support * h) ** 2, beta=sch.beta_value, wall_visc=sch.wall_viscosity)
-        # the fluid's density floor [kg/m³]: ρ0 where the case forbids tension (scheme.fluid_tension)
-        self.fluid_floor = -math.inf if sch.fluid_tension else fl.rho0
+        # scheme.fluid_tension = "interior": the floor is ρ0 at the free surface, found every evaluation
+        self._surface_floor = sch.fluid_tension == "interior"
         self.boundary.setup(self, built)
         self.guard = Guard(walls.obstacles(case, self.layers), min(res.dx, res.spacing_z)) \
             if sch.no_penetration else None
@@ -153,8 +161,13 @@ class Model:
         # corrected gradients of ρ, u, w (Riemann solver's reconstruction), recomputed every evaluation
         self.grad = np.zeros((6, n if self.loops.uses_gradients else 1), dtype)
         self.keys_sorted = np.empty(n, np.uint32)
-        # particle shifting: ∇C (x, z) and ∇·r of the last evaluation
-        self._shift = np.zeros((3, n if self.case.scheme.shifting > 0.0 else 1), dtype)
+        # particle shifting and the free surface: ∇C (x, z) and ∇·r of the last evaluation
+        sch = self.case.scheme
+        self._shift = np.zeros((3, n if sch.shifting > 0.0 or self._surface_floor else 1), dtype)
+        # each fluid particle's density floor [kg/m³] for the integrators: ρ0 where the case forbids
+        # tension (scheme.fluid_tension: false everywhere, "interior" at the free surface), else −∞
+        no_tension = sch.fluid_tension is False
+        self.fluid_floor = np.full(n, self.case.fluid.rho0 if no_tension else -math.inf, dtype)
         self._rho_filtered = np.zeros(n if self.filter_method else 1, dtype)
 
     def load_frame(self, x, z, vx, vz, rho, kind, mass: float) -> None:
@@ -211,9 +224,12 @@ class Model:
         r.a2max, r.dt_cv = self.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.pr2,
                                                self.cs, self.vol, txx, txz, tzz, self.grad, c.cell_start,
                                                keys, c.grid.ncx, r.ax, r.az, r.drho)
-        if final and self.case.scheme.shifting > 0.0:
+        sch = self.case.scheme
+        if (final and sch.shifting > 0.0) or self._surface_floor:
             self.loops.shift_pass(prm, p.x, p.z, p.kind, self.vol, c.cell_start, keys, c.grid.ncx,
                                   self._shift[0], self._shift[1], self._shift[2])
+        if self._surface_floor:
+            _floor_at_surface(p.kind, self._shift[2], sch.shifting_surface, prm.rho0, self.fluid_floor)
         if final and self.case.scheme.xsph > 0.0:
             self.loops.xsph_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys, c.grid.ncx,
                                  r.xsx, r.xsz)

@@ -44,6 +44,7 @@ OPTIONS = [
     Option("xsph", "ε > 0", "particles move with v + ε Σ mⱼ(vⱼ − vᵢ)Wᵢⱼ/ρ̄ᵢⱼ (0: off, default)", "Monaghan 1989", "eps (XSPH, 0.5)"),
     Option("shifting", "A > 0", "δr = −A h |v| Δt ∇C after each step, not at the free surface (∇·r < shifting_surface = 1.5)", "Lind et al. 2012; Skillen et al. 2013 (DualSPHysics)", "—"),
     Option("fluid_tension", "false", "the fluid's density kept at ρ0 or above (no negative pressure): the tension continuity builds in a stretched thin film cannot grow; true (default) lets it fall", "pressure clamping (e.g. SPlisHSPlasH's WCSPH)", "—"),
+    Option("fluid_tension", "interior", "the fluid's density kept at ρ0 or above only at the free surface (∇·r < shifting_surface = 1.5, found at every evaluation): p ≥ 0 there, the interior keeps its tension", "the free-surface p = 0 condition of ISPH (Lind et al. 2012), as a floor", "—"),
     Option("no_penetration", "true", "a fluid particle a step carries behind a wall is put back on it (engine/guard.py; counted in run.json)", "sphflume", "—"),
     Option("precision", "float32", "particle fields in single precision (half the memory); float64 default", "—", "(compile-time kind)"),
 ]

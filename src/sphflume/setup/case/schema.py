@@ -192,8 +192,9 @@ class Scheme(_Strict):
     shifting: float = Field(0.0, ge=0, le=10, description="particle shifting coefficient A (Lind et al. 2012, "
                             "DualSPHysics' form): δr = −A h |v| Δt ∇C after each step; 0 (default) off, "
                             "DualSPHysics uses 2")
-    shifting_surface: float = Field(1.5, gt=0, lt=2, description="shifting: ∇·r below which a particle is at "
-                                    "the free surface and not shifted (2 inside the water in 2D)")
+    shifting_surface: float = Field(1.5, gt=0, lt=2, description="∇·r below which a fluid particle is at "
+                                    "the free surface (2 inside the water in 2D): not shifted, and kept at ρ0 or "
+                                    "above with fluid_tension = 'interior'")
     smagorinsky: float = Field(0.12, gt=0, description="SPS Smagorinsky constant Cs")
     blending: float = Field(0.0066, ge=0, description="SPS blending constant CI")
     cfl: float = Field(0.2, gt=0, le=1, description="CFL number ζ (eq 3-23)")
@@ -205,11 +206,14 @@ class Scheme(_Strict):
     wall_viscosity: float = Field(1.0, ge=0, le=1, description="factor φ on the viscous term between fluid "
                                   "and wall particles (DualSPHysics' ViscoBoundFactor): 1 (default) a no-slip "
                                   "wall, 0 a free-slip one (the wall's pressure still holds the fluid off it)")
-    fluid_tension: bool = Field(True, description="whether a fluid particle's density may fall below ρ0 "
-                                "(negative pressure). false: the integrators keep it at ρ0 or above, as DBC "
-                                "keeps its walls — the tension that continuity builds in a stretched thin film "
-                                "(a real film thins at p ≈ 0) cannot grow; real suction (water drawn after a "
-                                "receding board) is lost with it")
+    fluid_tension: Union[bool, Literal["interior"]] = Field(
+        True, description="whether a fluid particle's density may fall below ρ0 (negative pressure). "
+        "true (default): everywhere. false: nowhere — the integrators keep it at ρ0 or above, as DBC keeps "
+        "its walls, so the tension that continuity builds in a stretched thin film (a real film thins at "
+        "p ≈ 0) cannot grow, but real suction (water drawn after a receding board) and the rarefaction half "
+        "of the pressure noise go with it. 'interior': only inside the water — a particle at the free "
+        "surface (∇·r < shifting_surface, re-detected at every evaluation) is kept at ρ0 or above, the "
+        "free surface's p = 0 condition as incompressible SPH imposes it (Lind et al. 2012)")
     no_penetration: bool = Field(True, description="put a fluid particle a step carried into a solid back "
                                  "in front of the wall and stop its motion into it (engine.guard)")
     precision: Literal["float64", "float32"] = "float64"
@@ -221,6 +225,16 @@ class Scheme(_Strict):
         if v not in boundaries.TREATMENTS:
             raise ValueError(f"unknown boundary treatment '{v}' (known: {', '.join(boundaries.names())})")
         return v
+
+    @field_validator("fluid_tension", mode="before")
+    @classmethod
+    def _tension_choice(cls, v):
+        if v is True or v is False or v == "interior":
+            return v
+        if isinstance(v, str) and v.lower() in ("true", "false"):  # a --set override's text
+            return v.lower() == "true"
+        raise ValueError(f"must be true (tension everywhere), false (nowhere) or \"interior\" (not at the free "
+                         f"surface), got {v!r}")
 
     @model_validator(mode="before")
     @classmethod
