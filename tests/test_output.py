@@ -88,3 +88,14 @@ def test_frames_carry_the_vorticity_of_a_rigid_rotation(tmp_out):
     res = sim.run()
     fr = res.frame(0)
     assert "vorticity" in fr and fr["vorticity"].size == p.n
+
+
+def test_compared_runs_share_a_row_whose_label_names_an_instant():
+    # a report row that names when it happened ("at t = 8.35 s") is one quantity across runs:
+    # `sphflume compare` puts the runs' values side by side in one row, not one row per run
+    from sphflume.io.report import Row, comparison_rows
+    a = [Row("max density variation (fluid, at t = 7.74 s)", "", "< 0.01", None, 0.016), Row("WG1", "m", 0.07, None, 0.064)]
+    b = [Row("max density variation (fluid, at t = 8.35 s)", "", "< 0.01", None, 0.090), Row("WG1", "m", 0.07, None, 0.068)]
+    rows = comparison_rows([a, b])
+    assert [r.quantity for r in rows] == ["max density variation (fluid, at t = …)", "WG1"]
+    assert [x.sphflume for x in rows[0].runs] == [0.016, 0.090]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import html
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -122,19 +123,26 @@ class ComparedRow:
     runs: list
 
 
+def _aligned(quantity: str) -> str:
+    """A row's quantity without the instants it names (``t = 8.35 s``), which differ between
+    runs of one quantity: the key that runs are aligned by."""
+    return re.sub(r"t = [-+0-9.e]+ s", "t = …", quantity)
+
+
 def comparison_rows(per_run: list[list[Row]]) -> list[ComparedRow]:
     """Align the report rows of several runs by quantity (in the first run's order, then any
-    the others add)."""
+    the others add); a quantity that names an instant is one row, its instants elided."""
     order, first = [], {}
     for rows in per_run:
         for r in rows:
-            if r.quantity not in first:
-                first[r.quantity] = r
-                order.append(r.quantity)
+            k = _aligned(r.quantity)
+            if k not in first:
+                first[k] = r
+                order.append(k)
     out = []
     for q in order:
         r0 = first[q]
-        by = [next((r for r in rows if r.quantity == q), None) for rows in per_run]
+        by = [next((r for r in rows if _aligned(r.quantity) == q), None) for rows in per_run]
         out.append(ComparedRow(q, r0.unit, r0.measured, r0.thesis, r0.target, by))
     return out
 
