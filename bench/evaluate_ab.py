@@ -1,5 +1,5 @@
-"""Time one force evaluation (``Model.evaluate``: sort, EoS, wall state, pair loop) on the
-benchmark case: the median of repeats, as one JSON line. Run with PYTHONPATH pointing at two
+"""Time one force evaluation (``Model.evaluate``: sort, EoS, wall state, pair loop), or with
+``--step`` one whole step (``Model.advance``), on the benchmark case: the median of repeats, as one JSON line. Run with PYTHONPATH pointing at two
 source trees, alternately, to compare them in one sitting (issue 13: the options off cost
 nothing):
 
@@ -19,6 +19,8 @@ ap.add_argument("--dp", type=float, default=0.005)
 ap.add_argument("--threads", type=int, default=2)
 ap.add_argument("--repeats", type=int, default=40)
 ap.add_argument("--label", default="")
+ap.add_argument("--step", action="store_true", help="time a whole step (Model.advance: its evaluations and "
+                "the integrator's updates) instead of one evaluation")
 ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
 a = ap.parse_args()
 over = {"resolution.dx": a.dp}
@@ -34,8 +36,11 @@ for _ in range(10):  # compile, and let the column start moving
 T = []
 for _ in range(a.repeats):
     t0 = time.perf_counter()
-    m.evaluate()
+    if a.step:
+        m.advance(0.0)
+    else:
+        m.evaluate()
     T.append(time.perf_counter() - t0)
 print(json.dumps({"label": a.label, "particles": m.particles.n, "threads": a.threads,
-                  "evaluate_ms_median": round(1e3 * float(np.median(T)), 3),
-                  "evaluate_ms_p10": round(1e3 * float(np.percentile(T, 10)), 3), "set": a.set}))
+                  ("step_ms_median" if a.step else "evaluate_ms_median"): round(1e3 * float(np.median(T)), 3),
+                  ("step_ms_p10" if a.step else "evaluate_ms_p10"): round(1e3 * float(np.percentile(T, 10)), 3), "set": a.set}))

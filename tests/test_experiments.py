@@ -176,3 +176,39 @@ def test_esteban_bore_is_read_against_stoker():
     assert b["arrival"] == pytest.approx(ta + 0.01, abs=0.011)   # the first sample above half
     assert b["stoker_arrival"] == pytest.approx((5.25 - x_gate) / S)
     assert b["froude"] == pytest.approx(S / math.sqrt(9.81 * d1))
+
+
+def test_ramsden_bore_is_read_where_the_gauge_is_dry_at_rest(tmp_path):
+    # 0.4 m from the wall the still water is 1.3 cm deep, under one preview spacing (3 cm): the
+    # gauge reads dry (NaN) until the bore comes. The report must still find the bore: arrival
+    # where the depth first exceeds the still depth + 1 cm, height the largest depth in the next
+    # 0.3 s, celerity from 21.5 m to 23.37 m. Synthetic records: a 4.9 cm bore at 1.26 m/s (the
+    # measured ones) reach 21.5 m at t = 10 s. Tolerances: the height exactly (it is a sample);
+    # the celerity to 1.5 % (arrivals on the 0.01 s grid over a 1.48 s transit: ±0.7 % each way)
+    import csv
+    from sphflume.experiments import ramsden1993 as R
+    from sphflume.experiments.common import bed_z
+    case = load_case("ramsden1993", {"time.end": 0.01, "time.output_interval": 0.01})
+    sphflume.Simulation(case, out_dir=tmp_path, progress=False).run()
+    names = Run(tmp_path).series("gauges").names
+    t = np.round(np.arange(0.0, 15.0, 0.01), 2)
+    cols = {}
+    for n in names:
+        x = float(n[1:])
+        bed = float(bed_z(case, np.array([x]))[0])
+        arrive = 10.0 + (x - 21.5) / 1.26
+        wet_at_rest = 0.47 - bed > case.resolution.dx  # the preview holds water deeper than a spacing
+        z = np.where(t >= arrive, max(0.47, bed) + 0.049 if x >= 21.5 else 0.47, 0.47 if wet_at_rest else np.nan)
+        if x == 23.37:
+            z = np.where(t >= arrive, bed + 0.049, np.nan)
+        cols[n] = z
+    with open(tmp_path / "gauges.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["t", *names])
+        for k in range(t.size):
+            w.writerow([f"{t[k]:.2f}", *[f"{cols[n][k]:.6f}" for n in names]])
+    (tmp_path / "report").mkdir()
+    _, rows, _, _ = R.compare(Run(tmp_path), tmp_path / "report")
+    by = {r.quantity: r.sphflume for r in rows}
+    assert by["bore height H 0.4 m from the wall"] == pytest.approx(0.049, abs=1e-6)
+    assert by["bore celerity c_w (x = 21.5 → 23.37 m)"] == pytest.approx(1.26, rel=0.015)

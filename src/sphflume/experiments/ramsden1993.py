@@ -92,10 +92,17 @@ def compare(run: Run, figdir: Path):
     i_far = int(np.argmin(abs(xs - 21.5)))
     t = g.t
     d_near = depth[:, i_near]
-    still = float(np.nanmedian(d_near[t < 2.0]))
+
+    def still_depth(i):
+        # the gauge's depth before the wave; where the spacing holds no water there (0.4 m from
+        # the wall the still water is 1.3 cm deep, under one preview spacing), the still water's
+        # depth over the case's bed
+        rest = depth[t < 2.0, i]
+        return float(np.nanmedian(rest)) if np.isfinite(rest).any() else max(0.0, h0 - float(bed(xs[i])))
+
     arrive = lambda d, s: t[np.flatnonzero(d > s + 0.01)[0]] if (d > s + 0.01).any() else np.nan  # noqa: E731
-    t_near = arrive(d_near, still)
-    t_far = arrive(depth[:, i_far], float(np.nanmedian(depth[t < 2.0, i_far])))
+    t_near = arrive(d_near, still_depth(i_near))
+    t_far = arrive(depth[:, i_far], still_depth(i_far))
     c_w = float((xs[i_near] - xs[i_far]) / (t_near - t_far)) if np.isfinite(t_near) and t_near > t_far else np.nan
     # bore height: the depth just behind its front (the first 0.3 s after arrival)
     Hbore = float(np.nanmax(d_near[(t >= t_near) & (t <= t_near + 0.3)])) if np.isfinite(t_near) else np.nan

@@ -131,7 +131,8 @@ def _aligned(quantity: str) -> str:
 
 def comparison_rows(per_run: list[list[Row]]) -> list[ComparedRow]:
     """Align the report rows of several runs by quantity (in the first run's order, then any
-    the others add); a quantity that names an instant is one row, its instants elided."""
+    the others add); a quantity that names an instant is one row, its instant elided where the
+    runs' differ."""
     order, first = [], {}
     for rows in per_run:
         for r in rows:
@@ -143,7 +144,8 @@ def comparison_rows(per_run: list[list[Row]]) -> list[ComparedRow]:
     for q in order:
         r0 = first[q]
         by = [next((r for r in rows if _aligned(r.quantity) == q), None) for rows in per_run]
-        out.append(ComparedRow(q, r0.unit, r0.measured, r0.thesis, r0.target, by))
+        named = {r.quantity for r in by if r is not None}
+        out.append(ComparedRow(named.pop() if len(named) == 1 else q, r0.unit, r0.measured, r0.thesis, r0.target, by))
     return out
 
 
