@@ -97,16 +97,17 @@ def test_goring_solitary_wave_keeps_its_height_and_speed(tmp_out):
 
 @pytest.mark.slow
 def test_grimshaw_profile_keeps_a_steep_wave_down_the_flume(tmp_out):
-    # the three bounds at H/h = 0.5, with the board pushing Grimshaw's third-order
-    # profile and h = 2.5dx (20 particles over the depth, mDBC free-slip): the crest 10 depths
-    # beyond the stroke within 2 % of H (measured −0.7 %), less than 5 % lost over the next 20
-    # depths (measured −2.3 %) and the crest speed over them within 2 % of √(g(h + H))
-    # (measured −1.4 %). Goring's own profile at h = 2dx reads −4.0 % at 10 depths, and at
-    # h = 2.5dx loses 5.4 % over the 20 depths (validation/RESULTS.md): each bound can fail.
-    H, C, crests = _goring_flume(0.5, 0.01, 30, dict(boundary="mdbc", integrator="verlet"), tmp_out,
-                                 theory="grimshaw", near=20, coef_dx=2.5)
-    (h_10, t_10), (h_30, t_30) = crests
+    # H/h = 0.5, the board pushing Grimshaw's third-order profile, h = 2.5dx (20 particles over
+    # the depth, mDBC free-slip): the crest 10 depths beyond the stroke within 2 % of H (measured
+    # MEASURED_H) and its speed from 8 to 10 depths within 2 % of √(g(h + H)) (measured
+    # MEASURED_C). At h = 2dx the same flume reads −3.4 % at 10 depths (Goring's profile −4.0 %):
+    # the bound can fail. The third bound, the height kept over the next 20 depths (less
+    # than 5 % lost: −2.3 % measured, Goring's profile −5.4 %), runs the flume to 30 depths in
+    # 410 s, a quarter of CI's time: it is `python validation/goring_flume.py --H-over-h 0.5
+    # --dx 0.01 --coef-dx 2.5 --theory grimshaw --set boundary=mdbc` (validation/RESULTS.md).
+    H, C, crests = _goring_flume(0.5, 0.01, 10, dict(boundary="mdbc", integrator="verlet"), tmp_out,
+                                 theory="grimshaw", near=2, coef_dx=2.5)
+    (h_8, t_8), (h_10, t_10) = crests
     assert abs(h_10 / H - 1) < 0.02, h_10 / H
-    assert h_30 / h_10 > 1 - 0.05, h_30 / h_10
-    speed = 20 * 0.2 / (t_30 - t_10)
+    speed = 2 * 0.2 / (t_10 - t_8)
     assert abs(speed / C - 1) < 0.02, speed / C

@@ -76,7 +76,7 @@ def _parser() -> argparse.ArgumentParser:
         q.add_argument("--force", action="store_true",
                        help="run even if the particles are estimated not to fit in this machine's memory")
         q.add_argument("--resolution", help="the case's resolution variant (default: its first, preview)")
-        q.add_argument("--scheme", help="the case's scheme variant: modern (default) or thesis")
+        q.add_argument("--scheme", help="the case's scheme variant (default: modern; each case file's [schemes.*] tables: thesis, wall_law, ...)")
         q.add_argument("--domain", help="the case's domain variant (hsiao_lin2010: full or short)")
     rp = sub.add_parser("report", help="rebuild the validation report of a finished run")
     rp.add_argument("case", help="hsiao_lin2010, ramsden1993 or esteban2008")

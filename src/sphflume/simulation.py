@@ -152,6 +152,14 @@ class _StopRequests:
         return False
 
 
+def _interrupted(signum: int, t: float | None) -> tuple[str, str, dict]:
+    """(status, diagnosis, details) of a run stopped by a signal at time ``t`` [s] (None: while
+    setting up)."""
+    name = signal.Signals(signum).name
+    when = f"at t = {t:.6g} s" if t is not None else "while setting up (compiling)"
+    return "interrupted", f"stopped by {name} {when}", {"signal": name}
+
+
 class Simulation:
     """A run of one case.
 
@@ -381,9 +389,7 @@ class Simulation:
                         whole = True
                         now = time.perf_counter()
                         if stop.signum is not None:
-                            status = "interrupted"
-                            diagnosis = f"stopped by {signal.Signals(stop.signum).name} at t = {self.t:.6g} s"
-                            details = {"signal": signal.Signals(stop.signum).name}
+                            status, diagnosis, details = _interrupted(stop.signum, self.t)
                             break
                         if max_steps is not None and self.steps - self._steps_start >= max_steps:
                             status, diagnosis = "paused", f"paused after {max_steps} steps, at t = {self.t:.6g} s"
@@ -409,12 +415,17 @@ class Simulation:
                 whole = False  # keep the last good checkpoint, not this state
             except (Interrupted, KeyboardInterrupt) as err:
                 signum = err.signum if isinstance(err, Interrupted) else signal.SIGINT
-                name = signal.Signals(signum).name
-                when = f"at t = {self.t:.6g} s" if wall0 is not None else "while setting up (compiling)"
-                status, diagnosis, details = "interrupted", f"stopped by {name} {when}", {"signal": name}
-            except Exception as err:  # a fault of ours or of the machine: recorded, then raised
-                status, diagnosis, details = "failed", f"{type(err).__name__}: {err}", {}
-                whole, error = False, err
+                status, diagnosis, details = _interrupted(signum, self.t if wall0 is not None else None)
+            except Exception as err:
+                if stop.received is not None:
+                    # the signal landed in a compiler callback that swallowed it, and the compiler
+                    # then failed on the half-built library (Numba's cache: "no compiled object
+                    # yet"): the signal's consequence, not a fault
+                    status, diagnosis, details = _interrupted(stop.received, self.t if wall0 is not None else None)
+                    whole = False
+                else:  # a fault of ours or of the machine: recorded, then raised
+                    status, diagnosis, details = "failed", f"{type(err).__name__}: {err}", {}
+                    whole, error = False, err
             wall = time.perf_counter() - wall0 if wall0 is not None else 0.0
             stop.defer = False
             try:

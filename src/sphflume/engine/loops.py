@@ -50,24 +50,24 @@ KGC_DET_MIN = 0.7
 
 
 @lru_cache(maxsize=None)
-def _jit(fn):
+def jit_formula(fn):
     """Compile a plain formula function, and the plain formula functions it calls."""
     g = dict(fn.__globals__)
     for name in fn.__code__.co_names:
         obj = g.get(name)
         if isinstance(obj, types.FunctionType) and obj.__module__.startswith("sphflume."):
-            g[name] = _jit(obj)
+            g[name] = jit_formula(obj)
     fresh = types.FunctionType(fn.__code__, g, fn.__name__, fn.__defaults__, fn.__closure__)
     return nb.njit(**OPTS)(fresh)
 
 
-_eos_pressure = _jit(eos.pressure)
-_eos_sound = _jit(eos.sound_speed_at_pressure)
-_mdbc_density = _jit(mdbc.boundary_density)
-_first_order = _jit(interpolation.first_order)
-_mdbc_velocity = _jit(mdbc.wall_velocity)
-_shepard = _jit(filters.shepard)
-_mls = _jit(filters.mls)
+_eos_pressure = jit_formula(eos.pressure)
+_eos_sound = jit_formula(eos.sound_speed_at_pressure)
+_mdbc_density = jit_formula(mdbc.boundary_density)
+_first_order = jit_formula(interpolation.first_order)
+_mdbc_velocity = jit_formula(mdbc.wall_velocity)
+_shepard = jit_formula(filters.shepard)
+_mls = jit_formula(filters.mls)
 
 
 @nb.njit(**OPTS)
@@ -154,17 +154,17 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
     vmod = viscosity.get(viscosity_name)
     dmod = diffusion.get(diffusion_name)
     rmod = riemann.get(riemann_name)
-    flux_pair = _jit(rmod.pair)
+    flux_pair = jit_formula(rmod.pair)
     use_grad = rmod.USES_GRADIENTS
-    kf = _jit(kmod.f)
-    kw = _jit(kmod.w)
-    visc_pair = _jit(vmod.pair)
-    diff_pair = _jit(dmod.pair)
-    cv_rate = _jit(equations.courant_viscous_rate)
+    kf = jit_formula(kmod.f)
+    kw = jit_formula(kmod.w)
+    visc_pair = jit_formula(vmod.pair)
+    diff_pair = jit_formula(dmod.pair)
+    cv_rate = jit_formula(equations.courant_viscous_rate)
     use_sps = vmod.USES_SPS
     if use_sps:
-        stress = _jit(vmod.stress)
-        stress_pair = _jit(vmod.stress_pair)
+        stress = jit_formula(vmod.stress)
+        stress_pair = jit_formula(vmod.stress_pair)
     else:
         @nb.njit(**OPTS)
         def stress_pair(a, b, c, d, e, f, g, h, i, j, k):

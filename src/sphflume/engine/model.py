@@ -30,7 +30,8 @@ from sphflume.physics.mdbc import WET_MIN
 from sphflume.setup import geometry, walls, wavemakers
 from sphflume.setup.case import Case, CaseError
 
-_displacement = numba.njit(cache=True)(shifting.displacement)
+_at_free_surface = loops.jit_formula(shifting.at_free_surface)
+_displacement = loops.jit_formula(shifting.displacement)  # with the at_free_surface it calls
 
 #: Fields ``Model.interpolate`` can compute at points.
 #: fraction: Σ Vⱼ Wⱼ over the fluid (1 inside the water, ½ at the surface) [-];
@@ -75,7 +76,7 @@ def _floor_at_surface(kind, divr, div_min, rho0, floor):
     """floor [kg/m³] = ρ0 for a fluid particle at the free surface (∇·r < div_min: its pressure
     may not go below the air's), −∞ elsewhere."""
     for i in numba.prange(kind.size):
-        floor[i] = rho0 if kind[i] == FLUID and divr[i] < div_min else -math.inf
+        floor[i] = rho0 if kind[i] == FLUID and _at_free_surface(divr[i], div_min) else -math.inf
 
 
 class Model:

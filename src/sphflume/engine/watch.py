@@ -9,7 +9,7 @@ import math
 from dataclasses import dataclass
 
 import numba as nb
-import numpy as np
+
 from sphflume.engine.particles import FLUID
 
 OPTS = dict(error_model="numpy", nogil=True, cache=True)

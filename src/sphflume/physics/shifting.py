@@ -9,9 +9,14 @@ water in 2D, about 1 at the surface; DualSPHysics' default threshold is 1.5).
 import math
 
 
+def at_free_surface(divr, div_min):
+    """Whether a fluid particle with divergence of position ∇·r = divr is at the free surface."""
+    return divr < div_min
+
+
 def displacement(a_coef, h, vx, vz, dt, gcx, gcz, divr, div_min):
     """(δx, δz) [m] of one fluid particle: −A h |v| Δt ∇C, or 0 at the free surface."""
-    if divr < div_min:
+    if at_free_surface(divr, div_min):
         return 0.0, 0.0
     d = a_coef * h * math.sqrt(vx * vx + vz * vz) * dt
     return -d * gcx, -d * gcz

@@ -36,6 +36,7 @@ OPTIONS = [
     Option("density_filter", "mls", "moving-least-squares density, first order, every filter_every (30) steps", "Dilts 1999; Colagrossi & Landrini 2003", "i_densityFilter = 2"),
     Option("boundary", "dbc", "dynamic boundary particles: they obey continuity, ρ ≥ ρ0 (default)", "Crespo et al. 2007", "iBC = 2 (Dalrymple)"),
     Option("boundary", "mdbc", "boundary density extrapolated from a ghost node mirrored in the wall; wall_velocity free_slip / no_slip / wall", "English et al. 2021", "—"),
+    Option("wall_friction", "log_law", "mDBC free-slip walls take the turbulent wall law's shear ρu_τ², u/u_τ = (1/κ) ln(y/y0), y0 = ν/(9u_τ) + k_s/30 (laminar ρνu/y below y⁺ = 11.6), on the fluid within 2 spacings of a fixed wall, weighted 2(δ − y)/δ²; wall_roughness = k_s (0: smooth)", "Launder & Spalding 1974; Christoffersen & Jonsson 1985", "—"),
     Option("wall_viscosity", "0 ≤ φ ≤ 1", "the viscous term between fluid and wall particles × φ: 1 a no-slip wall (default), 0 free-slip (DBC's pressure still holds the fluid off the wall); dbc and mdbc", "DualSPHysics' ViscoBoundFactor (Crespo et al. 2015)", "—"),
     Option("boundary", "repulsive", "walls push with R(ψ) = 0.01c²/h (1 − q)/√q scaled by depth and approach speed; wall particles out of the sums", "Monaghan & Kos 1999", "iBC = 1 (Monaghan)"),
     Option("kernel_correction", "none", "the pressure term with the plain kernel gradient (default)", "—", "i_kernelcorrection = 0"),
