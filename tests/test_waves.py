@@ -99,8 +99,8 @@ def test_goring_solitary_wave_keeps_its_height_and_speed(tmp_out):
 def test_grimshaw_profile_keeps_a_steep_wave_down_the_flume(tmp_out):
     # H/h = 0.5, the board pushing Grimshaw's third-order profile, h = 2.5dx (20 particles over
     # the depth, mDBC free-slip): the crest 10 depths beyond the stroke within 2 % of H (measured
-    # MEASURED_H) and its speed from 8 to 10 depths within 2 % of √(g(h + H)) (measured
-    # MEASURED_C). At h = 2dx the same flume reads −3.4 % at 10 depths (Goring's profile −4.0 %):
+    # −0.55 %) and its speed from 8 to 10 depths within 2 % of √(g(h + H)) (measured
+    # −1.5 %). At h = 2dx the same flume reads −3.4 % at 10 depths (Goring's profile −4.0 %):
     # the bound can fail. The third bound, the height kept over the next 20 depths (less
     # than 5 % lost: −2.3 % measured, Goring's profile −5.4 %), runs the flume to 30 depths in
     # 410 s, a quarter of CI's time: it is `python validation/goring_flume.py --H-over-h 0.5
