@@ -9,7 +9,7 @@ import pytest
 from conftest import make_case
 from sphflume.engine.model import Model
 from sphflume.engine.particles import FLUID
-from sphflume.physics.friction import KAPPA, RE_SUBLAYER, band_weight, friction_velocity
+from sphflume.physics.friction import FILL_MIN, KAPPA, RE_SUBLAYER, band_weight, friction_velocity, sheet_factor
 from sphflume.setup.case import CaseError
 
 NU = 1.0e-6
@@ -51,13 +51,15 @@ def test_the_band_takes_the_whole_stress_wherever_its_two_layers_sit():
     yy = np.linspace(0.0, 2 * dp, 20001)
     assert np.trapezoid([band_weight(y, dp) for y in yy], yy) == pytest.approx(1.0, rel=1e-6)
     assert band_weight(2 * dp, dp) == band_weight(-0.001, dp) == 0.0
+    # a half-filled band's shares doubled; a nearly empty one's at most 1/FILL_MIN
+    assert sheet_factor(0.5) == 2.0 and sheet_factor(1.0) == 1.0 and sheet_factor(0.01) == 1.0 / FILL_MIN
 
 
-def _sliding_layer(**scheme):
-    # a 0.1 m layer sliding at 0.5 m/s over a flat free-slip mDBC bed, one force evaluation
+def _sliding_layer(depth=0.1, **scheme):
+    # a layer sliding at 0.5 m/s over a flat free-slip mDBC bed, one force evaluation
     case = make_case(domain=dict(x=[0.0, 2.0], z=[0.0, 0.5]), resolution=dict(dx=0.02, coef_dx=2.0),
                      eos=dict(coef_sound=10.0, depth=0.1), scheme=dict(boundary="mdbc", **scheme),
-                     fluid_regions=[dict(type="box", x=[0.6, 1.4], z=[0.0, 0.1])],
+                     fluid_regions=[dict(type="box", x=[0.6, 1.4], z=[0.0, depth])],
                      solids=[dict(type="tank", x=[0.0, 2.0], z=[0.0, 0.5], walls=["bottom"])])
     model = Model(case)
     p = model.particles
@@ -97,6 +99,15 @@ def test_a_free_slip_bed_with_the_wall_law_takes_the_laws_shear():
     dax = rough.rates.ax[fl][order] - free.rates.ax[free.particles.kind == FLUID][order_free]
     in_band = band[fl][order]
     assert np.all(dax[in_band] < 0.0) and np.all(dax[~in_band] == 0.0)
+
+
+def test_a_sheet_thinner_than_the_band_takes_the_whole_stress():
+    # one particle row (2 cm over a bed at dx = 2 cm: y = ½dp), half of the band's weight: its
+    # share is doubled, so the bed takes ρ u_τ²(½dp) over the 0.8 m exactly (half without)
+    free = _sliding_layer(depth=0.02)
+    law = _sliding_layer(depth=0.02, wall_friction="log_law")
+    fx = law.solid_force(0)[0] - free.solid_force(0)[0]
+    assert fx == pytest.approx(1000.0 * friction_velocity(0.5, 0.01, NU, 0.0) ** 2 * 0.8, rel=1e-6)
 
 
 def test_wall_friction_is_refused_where_it_cannot_act():

@@ -19,6 +19,9 @@ The stress acts on the fluid particles within a band δ = 2 particle spacings of
 weighted by w(y) = (2/δ) sin²(πy/δ): its integral over the band is 1, and so is its sum times dp
 over any two layers dp apart (sin² + cos² = 1), wherever they sit in the band; so the band as a
 whole takes τ per unit wall area, as the water does, and no particle's share jumps as it moves.
+Where the water is thinner than the band (a sheet one or two particles thick: a bore's tongue,
+the film of a return flow) the particles over a wall element hold only part of that sum, its
+fill; their shares are then divided by the fill, so that a sheet takes the whole stress too.
 """
 import math
 
@@ -28,6 +31,9 @@ KAPPA = 0.4
 RE_SUBLAYER = 11.63 * 11.63
 #: the band of fluid that takes the wall's stress, in particle spacings.
 BAND_LAYERS = 2.0
+#: the least fill a wall element's band is taken to have: a lone particle near the band's top is
+#: not handed the whole element's stress (4× its share at most).
+FILL_MIN = 0.25
 
 
 def friction_velocity(u, y, nu, ks):
@@ -75,3 +81,10 @@ def friction_acceleration(ut_x, ut_z, y, dp, nu, ks):
     ut = friction_velocity(u, max(y, 0.25 * dp), nu, ks)
     a = ut * ut * w / u
     return -a * ut_x, -a * ut_z
+
+
+def sheet_factor(fill):
+    """The factor on the band shares of the particles over one wall element whose weights w·dx·dz
+    sum to ``fill`` wall lengths per element length (1: the band full of water; ½: one layer at
+    y = ½dp): 1/fill, at most 1/FILL_MIN."""
+    return 1.0 / max(fill, FILL_MIN)

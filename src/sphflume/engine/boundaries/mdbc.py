@@ -10,8 +10,10 @@ The integrated boundary density is overwritten at every evaluation, so no densit
 With ``scheme.wall_friction = "log_law"`` the free-slip walls brake the water by the wall law of
 ``physics.friction`` instead: each fluid particle within two spacings of a fixed wall (the wall
 line of its nearest wall particle: halfway to that particle's ghost, normal along the offset)
-takes the law's stress for its velocity along the wall, and the wall particle takes the
-reaction, so that the forces on a solid include the shear.
+takes the law's stress for its velocity along the wall, its share of the wall element's
+stress weighted by its height and divided by the element's fill (a sheet thinner than the band
+takes the whole stress), and the wall particle takes the reaction, so that the forces on a
+solid include the shear.
 """
 from __future__ import annotations
 
@@ -26,6 +28,8 @@ from sphflume.engine.particles import FIXED, FLUID
 from sphflume.physics import friction, mdbc
 
 _friction_acceleration = jit_formula(friction.friction_acceleration)
+_band_weight = jit_formula(friction.band_weight)
+_sheet_factor = jit_formula(friction.sheet_factor)
 
 
 @nb.njit(inline="always", **OPTS)
@@ -41,11 +45,11 @@ _nearest_wall = neighbour_walk(_nearest_wall_visit, False)
 
 
 @nb.njit(parallel=True, **OPTS)
-def _wall_friction(x, z, vx, vz, kind, gox, goz, cell_start, keys, ncx, r2max, dp, nu, ks, ax, az, fax, faz, wall):
-    """Add the wall law's acceleration [m/s²] to (ax, az) of every fluid particle near a fixed
-    wall; (fax, faz) and ``wall`` keep each one's friction and the wall particle that takes its
-    reaction (−1: none). Returns the largest fluid |a|² [m²/s⁴] after the addition."""
-    a2max = 0.0
+def _wall_friction(x, z, vx, vz, kind, gox, goz, cell_start, keys, ncx, r2max, dp, area, nu, ks, fax, faz,
+                   share, wall):
+    """The wall law's acceleration [m/s²] (fax, faz) of every fluid particle near a fixed wall,
+    with its band share w·area [m] (area = dx·dz [m²]) and the wall particle that carries it
+    (``wall``; −1: none)."""
     for i in nb.prange(x.size):
         wall[i] = -1
         if kind[i] != FLUID:
@@ -58,26 +62,42 @@ def _wall_friction(x, z, vx, vz, kind, gox, goz, cell_start, keys, ncx, r2max, d
         L = math.sqrt(gox[j] * gox[j] + goz[j] * goz[j])
         nx, nz = gox[j] / L, goz[j] / L
         y = (x[i] - x[j]) * nx + (z[i] - z[j]) * nz - 0.5 * L  # height above the wall line
-        un = vx[i] * nx + vz[i] * nz
-        fx, fz = _friction_acceleration(vx[i] - un * nx, vz[i] - un * nz, y, dp, nu, ks)
-        if fx == 0.0 and fz == 0.0:
+        w = _band_weight(y, dp)
+        if w == 0.0:
             continue
-        fax[i], faz[i], wall[i] = fx, fz, j
-        ax[i] += fx
-        az[i] += fz
-        a2max = max(a2max, ax[i] * ax[i] + az[i] * az[i])
-    return a2max
+        un = vx[i] * nx + vz[i] * nz
+        fax[i], faz[i] = _friction_acceleration(vx[i] - un * nx, vz[i] - un * nz, y, dp, nu, ks)
+        share[i] = w * area
+        wall[i] = j
 
 
 @nb.njit(**OPTS)
-def _reactions(wall, fax, faz, ax, az):
-    """Each wall particle takes the reactions of the friction it put on the fluid (serial: two
-    fluid particles may share a wall particle)."""
+def _apply_friction(wall, share, fill, dp, fax, faz, ax, az):
+    """Scale each band particle's friction by its wall element's sheet factor (the shares summed
+    per wall particle into ``fill``), add it to the fluid's (ax, az) and its reaction to the wall
+    particle's (serial: particles share wall particles). Returns the largest fluid |a|² [m²/s⁴]
+    among them."""
     for i in range(wall.size):
         j = wall[i]
         if j >= 0:
-            ax[j] -= fax[i]
-            az[j] -= faz[i]
+            fill[j] = 0.0
+    for i in range(wall.size):
+        j = wall[i]
+        if j >= 0:
+            fill[j] += share[i] / dp
+    a2max = 0.0
+    for i in range(wall.size):
+        j = wall[i]
+        if j < 0:
+            continue
+        k = _sheet_factor(fill[j])
+        fx, fz = fax[i] * k, faz[i] * k
+        ax[i] += fx
+        az[i] += fz
+        ax[j] -= fx
+        az[j] -= fz
+        a2max = max(a2max, ax[i] * ax[i] + az[i] * az[i])
+    return a2max
 
 
 @register("mdbc")
@@ -109,12 +129,12 @@ class MDBC(BoundaryTreatment):
         n = p.n
         if getattr(self, "_wall", None) is None or self._wall.size != n:
             self._wall = np.empty(n, np.int64)
-            self._fa = np.empty((2, n), p.f.dtype)
-        a2 = _wall_friction(p.x, p.z, p.vx, p.vz, p.kind, p.row("ghost_x"), p.row("ghost_z"), c.cell_start,
-                            model.keys_sorted, c.grid.ncx, prm.r2max, prm.dp, prm.nu, self.scheme.wall_roughness,
-                            r.ax, r.az, self._fa[0], self._fa[1], self._wall)
-        _reactions(self._wall, self._fa[0], self._fa[1], r.ax, r.az)
-        return a2
+            self._work = np.zeros((4, n), p.f.dtype)  # friction x, z; band share; fill per wall particle
+        fax, faz, share, fill = self._work
+        _wall_friction(p.x, p.z, p.vx, p.vz, p.kind, p.row("ghost_x"), p.row("ghost_z"), c.cell_start,
+                       model.keys_sorted, c.grid.ncx, prm.r2max, prm.dp, prm.mass / prm.rho0, prm.nu,
+                       self.scheme.wall_roughness, fax, faz, share, self._wall)
+        return _apply_friction(self._wall, share, fill, prm.dp, fax, faz, r.ax, r.az)
 
     def describe(self):
         d = {"boundary": self.name, "wall_velocity": self.scheme.wall_velocity}
