@@ -24,6 +24,7 @@ import numpy as np
 
 from sphflume.engine.boundaries import BoundaryTreatment, register
 from sphflume.engine.loops import OPTS, jit_formula, cell_of, neighbour_walk
+from sphflume.engine.neighbours import REACH as R
 from sphflume.engine.particles import FIXED, FLUID
 from sphflume.physics import friction, mdbc
 
@@ -44,15 +45,31 @@ def _nearest_wall_visit(acc, j, dx, dz, r2, d):
 _nearest_wall = neighbour_walk(_nearest_wall_visit, False)
 
 
+@nb.njit(**OPTS)
+def _cells_near_walls(kind, gox, goz, keys, ncx, ncells, near):
+    """near[cell] = 1 for every cell whose neighbour walk reaches a fixed wall particle that faces
+    the fluid (a ghost offset), else 0. Fixed walls never move and the grid is fixed: computed once."""
+    near[:] = 0
+    for j in range(kind.size):
+        if kind[j] != FIXED or (gox[j] == 0.0 and goz[j] == 0.0):
+            continue
+        cx, cz = cell_of(keys, j, ncx)
+        for rz in range(-R, R + 1):
+            for rx in range(-R, R + 1):
+                c = (cz + rz) * ncx + cx + rx
+                if 0 <= c < ncells:
+                    near[c] = 1
+
+
 @nb.njit(parallel=True, **OPTS)
-def _wall_friction(x, z, vx, vz, kind, gox, goz, cell_start, keys, ncx, r2max, dp, area, nu, ks, fax, faz,
+def _wall_friction(x, z, vx, vz, kind, gox, goz, cell_start, keys, ncx, near, r2max, dp, area, nu, ks, fax, faz,
                    share, wall):
     """The wall law's acceleration [m/s²] (fax, faz) of every fluid particle near a fixed wall,
     with its band share w·area [m] (area = dx·dz [m²]) and the wall particle that carries it
-    (``wall``; −1: none)."""
+    (``wall``; −1: none). Only particles in cells flagged ``near`` walk their neighbours."""
     for i in nb.prange(x.size):
         wall[i] = -1
-        if kind[i] != FLUID:
+        if kind[i] != FLUID or near[keys[i]] == 0:
             continue
         cx, cz = cell_of(keys, i, ncx)
         _, j = _nearest_wall(x[i], z[i], cx, cz, i, r2max, x, z, kind, cell_start, ncx, (r2max, np.int64(-1)),
@@ -130,9 +147,12 @@ class MDBC(BoundaryTreatment):
         if getattr(self, "_wall", None) is None or self._wall.size != n:
             self._wall = np.empty(n, np.int64)
             self._work = np.zeros((4, n), p.f.dtype)  # friction x, z; band share; fill per wall particle
+            self._near = np.zeros(c.cell_start.size, np.uint8)
+            _cells_near_walls(p.kind, p.row("ghost_x"), p.row("ghost_z"), model.keys_sorted, c.grid.ncx,
+                              self._near.size, self._near)
         fax, faz, share, fill = self._work
         _wall_friction(p.x, p.z, p.vx, p.vz, p.kind, p.row("ghost_x"), p.row("ghost_z"), c.cell_start,
-                       model.keys_sorted, c.grid.ncx, prm.r2max, prm.dp, prm.mass / prm.rho0, prm.nu,
+                       model.keys_sorted, c.grid.ncx, self._near, prm.r2max, prm.dp, prm.mass / prm.rho0, prm.nu,
                        self.scheme.wall_roughness, fax, faz, share, self._wall)
         return _apply_friction(self._wall, share, fill, prm.dp, fax, faz, r.ax, r.az)
 
