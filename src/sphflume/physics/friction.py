@@ -69,12 +69,11 @@ def band_weight(y, dp):
     return 2.0 * s * s / d
 
 
-def friction_acceleration(ut_x, ut_z, y, dp, nu, ks):
-    """Acceleration [m/s²] (x, z) of a fluid particle at height y [m] above a wall, moving along
-    it at (ut_x, ut_z) [m/s] relative to the wall: −u_τ² w(y) along the motion. The law is read
-    at max(y, dp/4): a particle closer than that is no closer in the law's sense (the particle
-    stands for a slab of water dp thick)."""
-    w = band_weight(y, dp)
+def friction_acceleration(ut_x, ut_z, y, w, dp, nu, ks):
+    """Acceleration [m/s²] (x, z) of a fluid particle at height y [m] above a wall, with band
+    weight w = band_weight(y, dp) [1/m], moving along it at (ut_x, ut_z) [m/s] relative to the
+    wall: −u_τ² w along the motion. The law is read at max(y, dp/4): a particle closer than that
+    is no closer in the law's sense (the particle stands for a slab of water dp thick)."""
     u = math.sqrt(ut_x * ut_x + ut_z * ut_z)
     if w == 0.0 or u == 0.0:
         return 0.0, 0.0

@@ -83,7 +83,7 @@ def _wall_friction(x, z, vx, vz, kind, gox, goz, cell_start, keys, ncx, near, r2
         if w == 0.0:
             continue
         un = vx[i] * nx + vz[i] * nz
-        fax[i], faz[i] = _friction_acceleration(vx[i] - un * nx, vz[i] - un * nz, y, dp, nu, ks)
+        fax[i], faz[i] = _friction_acceleration(vx[i] - un * nx, vz[i] - un * nz, y, w, dp, nu, ks)
         share[i] = w * area
         wall[i] = j
 
