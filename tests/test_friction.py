@@ -87,10 +87,8 @@ def test_a_free_slip_bed_with_the_wall_law_takes_the_laws_shear():
     assert fx == pytest.approx(0.5 * (lo + hi), rel=1e-6)  # the layers sit exactly there at the start
     # the fluid feels the opposite (the wall particles carry the reaction), and only the band does
     m = rough.params.mass
-    for model in (free, rough):
-        fl = model.particles.kind == FLUID
-        model._fx_fluid = m * model.rates.ax[fl].sum()
-    assert rough._fx_fluid - free._fx_fluid == pytest.approx(-fx, rel=1e-9)
+    fluid_fx = [m * model.rates.ax[model.particles.kind == FLUID].sum() for model in (free, rough)]
+    assert fluid_fx[1] - fluid_fx[0] == pytest.approx(-fx, rel=1e-9)
     p = rough.particles
     band = (p.kind == FLUID) & (p.z < 2 * dp)
     fl = p.kind == FLUID

@@ -34,10 +34,16 @@ _sheet_factor = jit_formula(friction.sheet_factor)
 
 
 @nb.njit(inline="always", **OPTS)
+def _faces_fluid(kind, gox, goz, j):
+    """Whether particle j is a fixed wall particle that faces the fluid (it has a ghost node)."""
+    return kind[j] == FIXED and (gox[j] != 0.0 or goz[j] != 0.0)
+
+
+@nb.njit(inline="always", **OPTS)
 def _nearest_wall_visit(acc, j, dx, dz, r2, d):
     best, bj = acc
     kind, gox, goz = d
-    if kind[j] != FIXED or (gox[j] == 0.0 and goz[j] == 0.0) or r2 >= best:
+    if r2 >= best or not _faces_fluid(kind, gox, goz, j):
         return acc
     return r2, np.int64(j)  # the walk's index may be unsigned: keep the pair's type fixed
 
@@ -51,7 +57,7 @@ def _cells_near_walls(kind, gox, goz, keys, ncx, ncells, near):
     the fluid (a ghost offset), else 0. Fixed walls never move and the grid is fixed: computed once."""
     near[:] = 0
     for j in range(kind.size):
-        if kind[j] != FIXED or (gox[j] == 0.0 and goz[j] == 0.0):
+        if not _faces_fluid(kind, gox, goz, j):
             continue
         cx, cz = cell_of(keys, j, ncx)
         for rz in range(-R, R + 1):
@@ -127,6 +133,7 @@ class MDBC(BoundaryTreatment):
         super().__init__(scheme)
         self.slip = mdbc.SLIP_MODES[scheme.wall_velocity]
         self.friction = scheme.wall_friction == "log_law"
+        self._wall = None  # the friction's work arrays, made at its first evaluation (cells sorted)
 
     def setup(self, model, built):
         p = model.particles
@@ -144,7 +151,7 @@ class MDBC(BoundaryTreatment):
             return 0.0
         p, r, c, prm = model.particles, model.rates, model.cells, model.params
         n = p.n
-        if getattr(self, "_wall", None) is None or self._wall.size != n:
+        if self._wall is None or self._wall.size != n:
             self._wall = np.empty(n, np.int64)
             self._work = np.zeros((4, n), p.f.dtype)  # friction x, z; band share; fill per wall particle
             self._near = np.zeros(c.cell_start.size, np.uint8)
