@@ -10,6 +10,7 @@ import argparse
 import json
 import time
 
+import numba
 import numpy as np
 
 import sphflume
@@ -30,6 +31,8 @@ for item in a.set:
 case = sphflume.load_case("dambreak_val2d", over)
 sim = sphflume.Simulation(case, overwrite=True, out_dir="/tmp/evab", threads=a.threads, write_vtk=False,
                           progress=False)
+# Simulation applies its thread count inside run() only; these model calls need it set here
+numba.set_num_threads(a.threads)
 m = sim.model
 for _ in range(10):  # compile, and let the column start moving
     m.advance(0.0)

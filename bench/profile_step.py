@@ -5,6 +5,7 @@
 import argparse
 import time
 
+import numba
 import numpy as np
 
 import sphflume
@@ -19,6 +20,8 @@ ap.add_argument("--case", default="dambreak_val2d")
 a = ap.parse_args()
 case = sphflume.load_case(a.case, {"resolution.dx": a.dp})
 sim = sphflume.Simulation(case, overwrite=True, out_dir="/tmp/prof", threads=a.threads, write_vtk=False, progress=False)
+# Simulation applies its thread count inside run() only; these model calls need it set here
+numba.set_num_threads(a.threads)
 for _ in range(20):  # compile, and let the column start moving
     sim.model.advance(0.0)
 p, c, prm, r = sim.particles, sim.model.cells, sim.params, sim.model.rates

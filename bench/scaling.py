@@ -12,12 +12,15 @@ import sys
 
 CHILD = r"""
 import json, resource, sys, time
+import numba
 import numpy as np
 import sphflume
 dp, threads, steps = float(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
 rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 case = sphflume.load_case("dambreak_val2d", {"resolution.dx": dp})
 sim = sphflume.Simulation(case, overwrite=True, out_dir="/tmp/sphflume_scaling", threads=threads, write_vtk=False, progress=False)
+# Simulation applies its thread count inside run() only; these model calls need it set here
+numba.set_num_threads(threads)
 for _ in range(3):  # compile and warm up
     sim.model.advance(0.0)
 ts = []

@@ -1,6 +1,15 @@
 """Shared helpers: small cases built in code, and the measurements the physics tests take."""
-import numpy as np
-import pytest
+import os
+
+# Under pytest-xdist (the README's command runs one worker per core) each worker runs its
+# simulations on one Numba thread: two workers of two threads each on two cores would fight for
+# them (a 2-thread Numba run beside another slows far more than 2x), while one thread per worker
+# keeps the cores busy through the compiles, which are serial. Set before Numba is imported.
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
 
 import sphflume
 from sphflume.setup.case import case_from_dict

@@ -119,3 +119,18 @@ def test_hydrostatic_every_option(tmp_out, name):
     assert abs(s[:, 0].mean() / (RHO * G * depth) - 1) < bound, s[:, 0].mean() / (RHO * G * depth)
     assert s[:, 3].max() < dx / 2
     assert s[:, 2].max() ** 0.5 < v_bound * np.sqrt(G * depth)
+
+
+def test_fourtakas_hydrostatic_difference_series_equals_the_tait_law():
+    # The pair loop's series for ρ0[(1 + s)^(1/γ) − 1] against the closed form over the whole
+    # range where it is used (|s| < 0.05, past the 0.014 a lab preview reaches) and across the
+    # switch: 1e-11 relative (the truncation is ≈ 3e-12 at |s| = 0.05; a three-term series is
+    # 2e-5 off there and the old two-term one 3e-7 at its bound |s| = 1e-3: the test fails on them).
+    from types import SimpleNamespace
+    from sphflume.physics.diffusion.fourtakas import SERIES_S_MAX, hydrostatic_difference
+    for gamma, c0 in ((7.0, 14.0), (7.0, 40.0), (1.0, 14.0)):
+        prm = SimpleNamespace(rho0=1000.0, g=9.81, gamma=gamma, b=1000.0 * c0 * c0 / gamma)
+        for s in np.concatenate([np.linspace(-1.3 * SERIES_S_MAX, 1.3 * SERIES_S_MAX, 801), [1e-9, -1e-9]]):
+            dz = s * prm.b / (prm.rho0 * prm.g)
+            exact = prm.rho0 * np.expm1(np.log1p(s) / gamma)
+            assert hydrostatic_difference(prm, dz) == pytest.approx(exact, rel=1e-11, abs=1e-300), (gamma, s)

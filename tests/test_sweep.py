@@ -238,7 +238,10 @@ def test_a_stopped_sweep_resumes_without_rerunning_finished_points(tmp_path):
     cmd = [sys.executable, "-m", "sphflume.cli", "sweep", CASE, "--vary", "eos.coef_sound=10,12,14,16",
            "--vary", "stability.dt_min=1e-7,1e-7,1e-7,1e-2", "--zip", "--end-time", "1.2", "--workers", "1",
            "--out", str(out)]
-    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # SIGINT as a terminal's Ctrl-C finds it: a suite started in the background (`pytest &` from
+    # a script) hands its children SIGINT ignored, and the sweep then rightly ignores it too
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     second = out / names[1]
     deadline = time.time() + 300
     while time.time() < deadline and proc.poll() is None:

@@ -8,14 +8,29 @@ Dᵢ = 2 δ h c0 Σⱼ [(ρᵢ − ρⱼ) + (ρᴴⱼ − ρᴴᵢ)] (xᵢⱼ·�
 import math
 
 
+SERIES_S_MAX = 0.05  # |s| below which the series is used (see hydrostatic_difference)
+
+
 def hydrostatic_difference(prm, dz):
-    """ρᴴⱼ − ρᴴᵢ [kg/m³] for zᵢ − zⱼ = dz. Within a kernel support |s| = ρ0 g |dz|/B ≲ 1e-4,
-    where the two-term series of ρ0[(1 + s)^(1/γ) − 1] is exact to ~s³ ≈ 1e-12 relative:
-    it saves two transcendental calls per pair."""
+    """ρᴴⱼ − ρᴴᵢ [kg/m³] for zᵢ − zⱼ = dz [m]: ρ0[(1 + s)^(1/γ) − 1], s = ρ0 g dz/B.
+
+    Within a kernel support |s| = γ g |dz|/c0² ≤ 2γ g h/c0²: 0.014 at h = 2dx and c0 = 10√(g d)
+    with 10 particles over the depth d (a lab preview), less at finer spacing. Below
+    ``SERIES_S_MAX`` the binomial series to s⁸ (Horner form) replaces the two transcendental
+    calls per pair; its truncation is below 3e-12 relative at |s| = 0.05 (the next term over the
+    first, |Π (k−n)/(n+1)| s⁸ ≈ 0.07 s⁸). A two-term series with a bound of 1e-3 sent every lab
+    case's pairs to expm1/log1p and made its pair loop 2.5× as costly as the dam break's."""
     s = prm.rho0 * prm.g * dz / prm.b
-    if abs(s) < 1e-3:
+    if abs(s) < SERIES_S_MAX:
         k = 1.0 / prm.gamma
-        return prm.rho0 * s * k * (1.0 + 0.5 * (k - 1.0) * s)
+        t = 1.0 + (k - 7.0) * 0.125 * s
+        t = 1.0 + (k - 6.0) * (1.0 / 7.0) * s * t
+        t = 1.0 + (k - 5.0) * (1.0 / 6.0) * s * t
+        t = 1.0 + (k - 4.0) * 0.2 * s * t
+        t = 1.0 + (k - 3.0) * 0.25 * s * t
+        t = 1.0 + (k - 2.0) * (1.0 / 3.0) * s * t
+        t = 1.0 + (k - 1.0) * 0.5 * s * t
+        return prm.rho0 * k * s * t
     return prm.rho0 * math.expm1(math.log1p(s) / prm.gamma)
 
 
