@@ -71,9 +71,13 @@ def test_measurements_due_together_share_one_refresh(tmp_out):
 
 
 def test_a_measurement_that_needs_no_refresh_causes_none(tmp_out):
+    # overtopping reads positions only; the density record, in every run, refreshes once a
+    # sample (its water-only reading sums over neighbours): the refreshes are its samples, no more
     case = small_case(overtopping=[dict(name="o", x=0.5)], gauge_interval=0.01)
     res = sphflume.Simulation(case, out_dir=tmp_out, write_vtk=False, progress=False).run()
-    assert res.info["refreshes"] == 0 and res.info["sorts"] == res.info["force_evaluations"]
+    samples = len(read_series(tmp_out / "density.csv")[1])
+    assert samples == 6
+    assert res.info["refreshes"] == samples and res.info["sorts"] == res.info["force_evaluations"] + samples
 
 
 calls = {"wall_state": 0, "setup": 0}

@@ -135,3 +135,26 @@ def test_report_reads_the_density_at_the_impact(tmp_path):
     assert "at t = 2 s" in rows[0].quantity and rows[0].sphflume == 0.05
     assert "at the impact" in rows[1].quantity and rows[1].sphflume == pytest.approx(0.012)
     assert rows[1].passed is False
+
+
+def test_density_records_bulk_reading_leaves_out_a_lone_drop(tmp_out):
+    """A tank of still water and, above it, one drop at 0.9ρ0 (it has no neighbours: continuity
+    keeps its density through its fall). The all-fluid record reads the drop, 10 %; the water-only
+    record (fluid fraction ≥ BULK_FRACTION; the drop's is W(0)·dx² ≈ 0.3 at h = √2·dx) reads the
+    water's own largest variation, which at rest is the hydrostatic one at the bed,
+    (1 + ρ0 g d/B)^(1/γ) − 1 = 0.25 % for d = 0.5 m, c0 = 20√(gd): between 0.5× and 2× it (the bed
+    row's start transient and the corners it leaves out), and well below the drop's."""
+    case = make_case(fluid_regions=[dict(type="still_water", level=0.5), dict(type="box", x=[0.5, 0.52], z=[0.70, 0.72])],
+                     eos=dict(coef_sound=20.0, depth=0.5), gauge_interval=0.02, time=dict(end=0.1, output_interval=0.1))
+    sim = sphflume.Simulation(case, out_dir=tmp_out, progress=False, write_vtk=False)
+    p = sim.particles
+    drop = np.flatnonzero((p.kind == FLUID) & (p.z > 0.6))
+    assert drop.size == 1
+    p.rho[drop] = 900.0
+    sim.run()
+    rec = sphflume.read_results(tmp_out).series("density")
+    assert len(rec.t) == 6
+    assert np.all(rec["max_variation"] >= 0.0999)
+    static = (1 + 1000.0 * 9.81 * 0.5 / (1000.0 * 400 * 9.81 * 0.5 / 7.0)) ** (1 / 7.0) - 1
+    bulk = rec["bulk_variation"]
+    assert np.all((bulk > 0.5 * static) & (bulk < 2.0 * static)), (bulk, static)

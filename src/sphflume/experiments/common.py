@@ -6,6 +6,7 @@ import math
 import numpy as np
 
 from sphflume.io.report import Row
+from sphflume.measure.density import BULK_FRACTION
 from sphflume.io.results import Run
 from sphflume.setup.case import Case, case_from_dict
 
@@ -89,6 +90,12 @@ def density_rows(run: Run, impact: tuple[float, str] | None = None, window: floa
         v = float(np.max(rec["max_variation"][sel])) if sel.any() else float("nan")
         rows.append(Row(f"  at the impact (±{window:g} s of the peak {what}, t = {t0:.3g} s)", "", "< 0.01", None, v,
                         "< 1 % (the thesis' c0)", reference=0.0, tolerance=0.01, absolute=True))
+        if "bulk_variation" in rec:  # the water only: films, sheets and drops left out (measure.density)
+            b = rec["bulk_variation"][sel]
+            b = float(np.nanmax(b)) if sel.any() and np.isfinite(b).any() else float("nan")
+            rows.append(Row(f"  at the impact, the water only (fluid fraction ≥ {BULK_FRACTION:g}: no film, sheet or drop)", "",
+                            "< 0.01", None, b, "< 1 % (the thesis' c0)", reference=0.0, tolerance=0.01,
+                            absolute=True))
     rows.append(Row("  of which hydrostatic at rest, (1 + ρ0 g d/B)^(1/γ) − 1", "", None, None, static, ""))
     return rows
 
