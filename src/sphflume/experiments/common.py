@@ -6,8 +6,8 @@ import math
 import numpy as np
 
 from sphflume.io.report import Row
-from sphflume.measure.density import BULK_FRACTION
 from sphflume.io.results import Run
+from sphflume.measure.density import BULK_FRACTION
 from sphflume.setup.case import Case, case_from_dict
 
 
@@ -92,7 +92,7 @@ def density_rows(run: Run, impact: tuple[float, str] | None = None, window: floa
                         "< 1 % (the thesis' c0)", reference=0.0, tolerance=0.01, absolute=True))
         if "bulk_variation" in rec:  # the water only: films, sheets and drops left out (measure.density)
             b = rec["bulk_variation"][sel]
-            b = float(np.nanmax(b)) if sel.any() and np.isfinite(b).any() else float("nan")
+            b = float(np.nanmax(b)) if np.isfinite(b).any() else float("nan")
             rows.append(Row(f"  at the impact, the water only (fluid fraction ≥ {BULK_FRACTION:g}: no film, sheet or drop)", "",
                             "< 0.01", None, b, "< 1 % (the thesis' c0)", reference=0.0, tolerance=0.01,
                             absolute=True))
