@@ -1,6 +1,7 @@
 """Smoke tests of the three laboratory cases: each preview runs a few tenths of a second and
 every probe reads finite, plausible values; the validation report builds from the run."""
 import math
+import re
 
 import numpy as np
 import pytest
@@ -110,9 +111,12 @@ def test_hsiao_lin_crests_are_taken_from_each_gauge_level_at_rest(tmp_path):
     run's gauge record is replaced by a synthetic one (the still level + an offset + a sech²
     crest of known height at each gauge, a 3 cm water thickness passing over the seawall); its
     crests must come out as built, with and without the offset, to 1e-8 m (the crest's sech²
-    tail in the rest window, 4a·e^(−18) ≈ 4e-9 m, is read as part of the rest level)."""
+    tail in the rest window, 4a·e^(−18) ≈ 4e-9 m, is read as part of the rest level). A short
+    crest at WG22, between two points of its digitized record, must read whole on the run's
+    record and as the record's points would show it on the row that reads the run there."""
     import shutil
     from sphflume.io.output import read_series
+    from sphflume.setup.faces import face_of
     mod = experiments.get("hsiao_lin2010")
     case = load_case("hsiao_lin2010", {"time.end": 0.1, "time.output_interval": 0.1})
     sphflume.Simulation(case, out_dir=tmp_path / "run", progress=False).run()
@@ -121,6 +125,14 @@ def test_hsiao_lin_crests_are_taken_from_each_gauge_level_at_rest(tmp_path):
     toe = case.solids[0].toe[0]
     t = np.round(np.arange(0.0, 14.0 + 1e-9, 0.01), 2)
     crest = {"WG1": 0.066, "WG3": 0.068, "WG10": 0.080}
+    # WG22's digitized record has a point every 0.14 s; its crest, 0.2 s wide at the foot, is put
+    # midway between its points at 2.800 and 2.940 s (on the record's axis: t − 5 s, the crest at
+    # WG1): the record would show 30 % of it. Linear interpolation is exact on a triangle whose
+    # corners lie on the 0.01 s samples, so the report must read it to round-off.
+    T_SPIKE, spike = 2.87, 0.06
+    instants = mod.measured()["WG22"][:, 0]
+    seen = float(np.max(spike * np.maximum(0.0, 1.0 - np.abs(instants - T_SPIKE) / 0.1)))
+    assert 0.25 * spike < seen < 0.35 * spike
     rows_by_offset = {}
     for offset in (0.0, 0.02):
         folder = tmp_path / f"offset{offset}"
@@ -130,15 +142,39 @@ def test_hsiao_lin_crests_are_taken_from_each_gauge_level_at_rest(tmp_path):
             if xs[n] >= toe:  # on and behind the seawall: a water thickness, dry at rest
                 cols.append(0.03 / np.cosh(4.0 * (t - 8.0)) ** 2)
                 continue
+            if n == "WG22":  # a short crest (a triangle 0.2 s wide) between two of the record's points
+                cols.append(0.2 + offset + spike * np.maximum(0.0, 1.0 - np.abs(t - 5.0 - T_SPIKE) / 0.1))
+                continue
             a = crest.get(n, 0.05)
             t_c = round(5.0 + (xs[n] - xs["WG1"]) / 1.6, 2)  # the crest passes each gauge in turn, on a sample
             cols.append(0.2 + offset + a / np.cosh(2.0 * (t - t_c)) ** 2)
         np.savetxt(folder / "gauges.csv", np.column_stack(cols), delimiter=",", fmt="%.9f",
                    header=",".join(["t"] + names), comments="")
+        # the front face's probes all read a pressure rising to P0 and falling again (the back
+        # face's dry): integrated over the face, the push is P0 × the face's rise horizontally and
+        # P0 × its run downward, exactly, whatever the probes' spacing
+        pn, _ = read_series(folder / "pressure.csv")
+        P0 = 480.0
+        pulse = P0 / np.cosh(3.0 * (t - 8.0)) ** 2
+        pcols = [t] + [pulse if n.startswith("front") else np.full(t.size, np.nan) for n in pn]
+        np.savetxt(folder / "pressure.csv", np.column_stack(pcols), delimiter=",", fmt="%.9f",
+                   header=",".join(["t"] + pn), comments="")
         _, rows, _, notes = mod.compare(Run(folder), folder)
         rows_by_offset[offset] = {r.quantity: r.sphflume for r in rows if "crest elevation" in r.quantity}
+        face = face_of(case, "front", 0, "front")
+        probe = {("h" if "F_h" in r.quantity else "v"): r.sphflume for r in rows if "pressure probes" in r.quantity}
+        assert probe["h"] == pytest.approx(P0 * abs(face.b[1] - face.a[1]), rel=1e-9)  # 0.076 m of rise
+        assert probe["v"] == pytest.approx(P0 * abs(face.b[0] - face.a[0]), rel=1e-9)  # 0.300 m of run
         if offset:
             assert any("+20.0 mm" in n for n in notes)
+        got = {r.quantity: r for r in rows if "WG22" in r.quantity}
+        assert got["WG22 peak crest elevation η"].sphflume == pytest.approx(spike, abs=1e-8)
+        sampled = next(r for q, r in got.items() if "read at the record's 64 instants" in q)
+        assert sampled.sphflume == pytest.approx(seen, abs=1e-8)
+        # over every phase of a 0.14 s sampling the triangle shows 1 − 0.07/0.1 of itself at worst;
+        # the band's 32 phases find that worst one to within 0.14/64 s, so −70 … −67 %
+        band = [int(m) for n in notes for m in re.findall(r"WG22 (-\d+) %", n)]
+        assert len(band) == 1 and -70 <= band[0] <= -67
         # the gauges on the seawall read the water's thickness (the case says so): the depth is
         # the record itself, not the record less the structure's height (≈ 0.21–0.26 m there)
         depth = {r.quantity: r.sphflume for r in rows if "depth on the structure" in r.quantity}

@@ -9,6 +9,7 @@ from sphflume.io.report import Row
 from sphflume.io.results import Run
 from sphflume.measure.density import BULK_FRACTION
 from sphflume.setup.case import Case, case_from_dict
+from sphflume.setup.faces import face_of, face_probe_points
 
 
 def case_of(run: Run) -> Case:
@@ -69,6 +70,47 @@ def rest_levels(series, names, still: float, window=REST_WINDOW) -> dict[str, fl
         v = v[np.isfinite(v)]
         out[n] = float(np.median(v)) if v.size else still
     return out
+
+
+def peak_at_instants(t: np.ndarray, v: np.ndarray, instants: np.ndarray) -> float:
+    """The largest value of the record (t [s], v) read, by linear interpolation, at the given
+    instants [s] only (those within its span; NaN samples skipped): the peak a record sampled at
+    those instants — a digitized curve, a slow logger — would show of it."""
+    ok = np.isfinite(v)
+    t, v = t[ok], v[ok]
+    inside = instants[(instants >= t[0]) & (instants <= t[-1])] if t.size else instants[:0]
+    return float(np.interp(inside, t, v).max()) if inside.size else float("nan")
+
+
+def sampled_peak_band(t: np.ndarray, v: np.ndarray, step: float, phases: int = 32) -> tuple[float, float]:
+    """(lowest, highest) peak [same unit as v] that the record (t [s], v) shows when sampled every
+    ``step`` [s], over ``phases`` evenly spaced phases of the sampling: how much a sampling that
+    coarse can cut a short crest, whatever its timing."""
+    ok = np.isfinite(v)
+    t, v = t[ok], v[ok]
+    if not t.size:
+        return float("nan"), float("nan")
+    peaks = [peak_at_instants(t, v, np.arange(t[0] + step * k / phases, t[-1], step)) for k in range(phases)]
+    return float(np.nanmin(peaks)), float(np.nanmax(peaks))
+
+
+def face_probe_force(case: Case, k: int, series) -> tuple[np.ndarray, np.ndarray]:
+    """The force of the water on a face from the pressures of its probes ``case.face_probes[k]``
+    (a pressure.csv series): each probe's pressure over its share of the face — from the face's
+    end or the midpoint to the previous probe, to the midpoint to the next or the face's other end
+    (a laboratory's transducers integrated so) —, a dry probe (NaN) counting 0. Returns (F_x,
+    F_z) [N/m] per metre width, the push along −n, n the face's outward normal."""
+    names, px, pz = face_probe_points(case, k)
+    fp = case.face_probes[k]
+    f = face_of(case, f"face_probes[{k}].face", fp.solid, fp.face)
+    s = (px - f.a[0]) * f.t[0] + (pz - f.a[1]) * f.t[1]  # along the face from its end a [m]
+    order = np.argsort(s)
+    s = s[order]
+    edges = np.concatenate([[0.0], 0.5 * (s[1:] + s[:-1]), [f.length]])
+    share = np.diff(edges)
+    p = np.stack([np.nan_to_num(series[names[i]], nan=0.0) for i in order], axis=1)
+    fn = p @ share  # ∫ p ds [N/m]
+    return -fn * f.n[0], -fn * f.n[1]
 
 
 def density_rows(run: Run, impact: tuple[float, str] | None = None, window: float = 0.5) -> list[Row]:

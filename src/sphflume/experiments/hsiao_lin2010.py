@@ -11,8 +11,10 @@ import numpy as np
 
 from sphflume.io.report import Figure, Row, plot_series, plot_snapshots
 from sphflume.io.results import Run, peak
+from sphflume.setup.faces import face_probe_points
 from sphflume.experiments.common import (REST_NOTE, REST_WINDOW, bed_z, case_of, density_rows, draw_records,
-                                         rest_levels, run_line, snapshot_figures, still_water_level)
+                                         face_probe_force, peak_at_instants, rest_levels, run_line, sampled_peak_band,
+                                         snapshot_figures, still_water_level)
 
 CASE = "hsiao_lin2010"
 TITLE = "Hsiao & Lin (2010) — solitary wave on a seawall"
@@ -126,7 +128,7 @@ def compare(run: Run, figdir: Path):
     g = run.series("gauges")
     case, h, base, BED, t_wg1 = _aligned(run)
     meas = measured()
-    rows, notes = [], []
+    rows, notes, cut, steps = [], [], [], {}
     for name, a in meas.items():
         sim_t = g.t - t_wg1
         sim = g[name] - base[name]
@@ -138,6 +140,15 @@ def compare(run: Run, figdir: Path):
         tol = 0.10 if name in ("WG1", "WG3", "WG10") else 0.15
         rows.append(Row(f"{name} peak {what}", "m", measured_txt, THESIS_SPH.get(name), sp,
                         f"±{100 * tol:.0f} %", reference=mp, tolerance=tol))
+        # the record is a digitized curve, one point every `step` s: a crest shorter than that
+        # falls between its points, so the run is also read at the record's own instants
+        step = steps[name] = float(np.median(np.diff(a[:, 0])))
+        ap = peak_at_instants(sim_t[window], sim[window], a[:, 0])
+        rows.append(Row(f"  {name}, the run read at the record's {len(a)} instants (a point every {step:.2g} s)",
+                        "m", f"{mp:.4g}", None, ap, f"±{100 * tol:.0f} %", reference=mp, tolerance=tol))
+        lo, _ = sampled_peak_band(sim_t[window], sim[window], step)
+        if np.isfinite(sp) and sp > 0 and lo < 0.95 * sp:
+            cut.append(f"{name} {100 * (lo / sp - 1):+.0f} %")
     groups = {grp["name"]: grp for grp in records(run)}
     figs = [draw_records(figdir, groups["gauges"])]
 
@@ -161,11 +172,21 @@ def compare(run: Run, figdir: Path):
                for key, where in (("both", "front and back faces (sampling volumes)"),
                                   ("whole", "the whole seawall (boundary particles: front, crest, back)"))
                for k, c in enumerate(("F_h", "F_v downward")))]
+    # the front face's pressure probes integrated over it, as the lab integrated its transducers
+    p = run.series("pressure")
+    front = [k for k, fp in enumerate(case.face_probes) if fp.solid == 0 and fp.face == "front"]
+    if p is not None and front and f"{case.face_probes[front[0]].name}1" in p.names:
+        n_probes = len(face_probe_points(case, front[0])[0])
+        fx_p, fz_p = face_probe_force(case, front[0], p)
+        what = f"the front face's {n_probes} pressure probes, each over its share of the face (as transducers)"
+        rows += [Row(f"peak F_h from {what}", "N/m", fh_txt, None, peak(p.t, fx_p)[1], "±15 %",
+                     reference=MEASURED_FORCE["Fh"], tolerance=0.15),
+                 Row(f"peak F_v from {what}, downward", "N/m", fv_txt, None, peak(p.t, -fz_p)[1], "±15 %",
+                     reference=MEASURED_FORCE["Fv"], tolerance=0.15)]
     figs.append(draw_records(figdir, groups["forces"]))
     if "runup" in groups:
         figs.append(draw_records(figdir, groups["runup"]))
 
-    p = run.series("pressure")
     plot_series(figdir / "pressures.png", [
         dict(title="front face (p1 at the toe … p8 near the crest)", ylabel="p [Pa]",
              lines=[(p.t - t_wg1, p[n], n, "-") for n in p.names if n.startswith("front")]),
@@ -215,6 +236,13 @@ def compare(run: Run, figdir: Path):
     off = {n: base[n] - h for n in g.names if n not in BED and abs(base[n] - h) > REST_NOTE}
     thick = [q.name for q in case.gauges if q.name in BED and q.reading == "thickness"]
     notes = [f"Simulated crest passes WG1 at t = {t_wg1:.3f} s; every record is shifted by that.",
+             "The measured records are digitized curves with a point every "
+             + ", ".join(f"{n} {v:.2g} s" for n, v in steps.items())
+             + " (medians), so a crest shorter than that is cut between two points; each gauge's second row reads "
+             "the run at the record's own instants (on the time axis above), as the digitization read the lab's "
+             "curve."
+             + (" Over every phase of such a sampling, this run's peaks would read as low as: " + ", ".join(cut)
+                + " (the band the timing alone leaves)." if cut else ""),
              f"η at a wet gauge is taken from its own level at rest (the median over t = {REST_WINDOW[0]:g}–"
              f"{REST_WINDOW[1]:g} s), as a laboratory zeroes its gauges"
              + (": here " + ", ".join(f"{n} {1000 * v:+.1f} mm" for n, v in off.items()) + " from the still level "
@@ -229,7 +257,10 @@ def compare(run: Run, figdir: Path):
              + (f" for {', '.join(thick)}" if thick and len(thick) < len(BED) else "") + ".",
              "F_h, F_v: the fluid force on the front face — the face whose pressure the lab integrated — by the "
              "sampling-volume method (a column of boxes off the face, extrapolated to it) and by the sum over the "
-             "front face's boundary particles (those nearer it than the crest or the back); the back face's "
+             "front face's boundary particles (those nearer it than the crest or the back), and, like the lab's "
+             "transducers, by its pressure probes each over its share of the face (a dry probe counting 0; the "
+             "probes stand where a RANS set-up of this experiment put them, not at the lab's unpublished "
+             "places); the back face's "
              "sampling volumes and the whole seawall's particles (crest and back included: the overtopping "
              "water's load) are given for information.",
              "The quoted peak forces (148 N/m 'horizontal', 40 N/m 'vertical'; the thesis' 70 and 19) are "
