@@ -39,8 +39,8 @@ def main():
     raw.update(gauges=[dict(name=f"E{x:g}", x=float(x)) for x in xs], face_probes=[], pressure_probes=[],
                forces=[], velocity_profiles=[], overtopping=[], runup=[])
     # the gauges read the fluid alone: an mDBC run's frames are measured as DBC (a frame has no
-    # ghost nodes for mDBC's rows, and none is needed here)
-    raw["scheme"] = dict(raw["scheme"], boundary="dbc")
+    # ghost nodes for mDBC's rows, and none is needed here; nor the wall law, which is mDBC's)
+    raw["scheme"] = dict(raw["scheme"], boundary="dbc", wall_friction="none", wall_roughness=0.0)
     out = Path(a.run).parent / f"{Path(a.run).name}_envelope"
     g = remeasure(a.run, out, case=case_from_dict(raw, "crest envelope"), every=a.every,
                   overwrite=True).series("gauges")
