@@ -82,16 +82,16 @@ def peak_at_instants(t: np.ndarray, v: np.ndarray, instants: np.ndarray) -> floa
     return float(np.interp(inside, t, v).max()) if inside.size else float("nan")
 
 
-def sampled_peak_band(t: np.ndarray, v: np.ndarray, step: float, phases: int = 32) -> tuple[float, float]:
-    """(lowest, highest) peak [same unit as v] that the record (t [s], v) shows when sampled every
+def lowest_sampled_peak(t: np.ndarray, v: np.ndarray, step: float, phases: int = 32) -> float:
+    """The lowest peak [same unit as v] that the record (t [s], v) shows when sampled every
     ``step`` [s], over ``phases`` evenly spaced phases of the sampling: how much a sampling that
-    coarse can cut a short crest, whatever its timing."""
+    coarse can cut a short crest, whatever its timing (NaN for a record with no finite value)."""
     ok = np.isfinite(v)
     t, v = t[ok], v[ok]
     if not t.size:
-        return float("nan"), float("nan")
-    peaks = [peak_at_instants(t, v, np.arange(t[0] + step * k / phases, t[-1], step)) for k in range(phases)]
-    return float(np.nanmin(peaks)), float(np.nanmax(peaks))
+        return float("nan")
+    return float(np.nanmin([peak_at_instants(t, v, np.arange(t[0] + step * k / phases, t[-1], step))
+                            for k in range(phases)]))
 
 
 def face_probe_force(case: Case, k: int, series) -> tuple[np.ndarray, np.ndarray]:

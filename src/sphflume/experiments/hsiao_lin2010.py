@@ -13,8 +13,8 @@ from sphflume.io.report import Figure, Row, plot_series, plot_snapshots
 from sphflume.io.results import Run, peak
 from sphflume.setup.faces import face_probe_points
 from sphflume.experiments.common import (REST_NOTE, REST_WINDOW, bed_z, case_of, density_rows, draw_records,
-                                         face_probe_force, peak_at_instants, rest_levels, run_line, sampled_peak_band,
-                                         snapshot_figures, still_water_level)
+                                         face_probe_force, lowest_sampled_peak, peak_at_instants, rest_levels,
+                                         run_line, snapshot_figures, still_water_level)
 
 CASE = "hsiao_lin2010"
 TITLE = "Hsiao & Lin (2010) — solitary wave on a seawall"
@@ -146,7 +146,7 @@ def compare(run: Run, figdir: Path):
         ap = peak_at_instants(sim_t[window], sim[window], a[:, 0])
         rows.append(Row(f"  {name}, the run read at the record's {len(a)} instants (a point every {step:.2g} s)",
                         "m", f"{mp:.4g}", None, ap, f"±{100 * tol:.0f} %", reference=mp, tolerance=tol))
-        lo, _ = sampled_peak_band(sim_t[window], sim[window], step)
+        lo = lowest_sampled_peak(sim_t[window], sim[window], step)
         if np.isfinite(sp) and sp > 0 and lo < 0.95 * sp:
             cut.append(f"{name} {100 * (lo / sp - 1):+.0f} %")
     groups = {grp["name"]: grp for grp in records(run)}
@@ -173,12 +173,12 @@ def compare(run: Run, figdir: Path):
                                   ("whole", "the whole seawall (boundary particles: front, crest, back)"))
                for k, c in enumerate(("F_h", "F_v downward")))]
     # the front face's pressure probes integrated over it, as the lab integrated its transducers
-    p = run.series("pressure")
+    p = run.series("pressure")  # in NEEDS: every run the report reads has it
     front = [k for k, fp in enumerate(case.face_probes) if fp.solid == 0 and fp.face == "front"]
-    if p is not None and front and f"{case.face_probes[front[0]].name}1" in p.names:
-        n_probes = len(face_probe_points(case, front[0])[0])
+    probes = face_probe_points(case, front[0])[0] if front else []
+    if probes and all(n in p.names for n in probes):  # runs made before the face had probes lack them
         fx_p, fz_p = face_probe_force(case, front[0], p)
-        what = f"the front face's {n_probes} pressure probes, each over its share of the face (as transducers)"
+        what = f"the front face's {len(probes)} pressure probes, each over its share of the face (as transducers)"
         rows += [Row(f"peak F_h from {what}", "N/m", fh_txt, None, peak(p.t, fx_p)[1], "±15 %",
                      reference=MEASURED_FORCE["Fh"], tolerance=0.15),
                  Row(f"peak F_v from {what}, downward", "N/m", fv_txt, None, peak(p.t, -fz_p)[1], "±15 %",
