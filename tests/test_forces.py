@@ -55,3 +55,32 @@ def test_probe_resort_keeps_forces_with_their_particles(tmp_out):
     sim.model.refresh()
     after = [sim.model.solid_force(k) for k in (0, 1)]
     np.testing.assert_allclose(after, before, rtol=1e-9)
+
+
+
+def test_sampling_volumes_read_the_water_a_dbc_wall_keeps_off():
+    # After an impact DBC keeps the water 2–2.5 dx off a wall's face at h = 2dx (Ramsden's medium
+    # frames, t = 14.0…15.0 s: 0.030–0.037 m at dx = 0.015; the wall particles keep the density the
+    # impact gave them), though in still water it lies within dx/3 of it. A column centred dx off
+    # the face, 2dx across ([0, 0.03] m), then holds no particle and reads 0 (the fifteenth
+    # session's Ramsden run at h = 2.5dx). The default column spans [0, 2h] (centred h off the
+    # face, 2h across; its second column at 2h): it must find hydrostatic water standing 0.035 m
+    # off a vertical face and give
+    # ½ρgd² (exact here: p depends on z only, so the extrapolation adds nothing, and the boxes'
+    # edges fall between rows; 1 % allows round-off in the boxes' bounds).
+    from types import SimpleNamespace
+    from sphflume.engine.particles import FLUID
+    from sphflume.measure.forces import SamplingColumn
+    dx, d = 0.015, 0.12
+    case = make_case(domain=dict(x=[0.0, 1.0], z=[0.0, 0.4]), resolution=dict(dx=dx, coef_dx=2.0),
+                     fluid_regions=[dict(type="box", x=[0.0, 0.6], z=[0.0, d])],
+                     solids=[dict(type="wall", x=[0.6, 0.7], z=[0.0, 0.36]),   # 12 boxes of 2dz
+                             dict(type="tank", x=[0.0, 1.0], z=[0.0, 0.4], walls=["bottom"])],
+                     forces=[dict(name="s", solid=0, method="sampling", face="front")], gauge_interval=0.02)
+    X, Z = np.meshgrid(0.6 - 0.035 - dx * np.arange(12), dx * (0.5 + np.arange(8)))
+    rho_g = 1000.0 * 9.81
+    model = SimpleNamespace(particles=SimpleNamespace(kind=np.full(X.size, FLUID), x=X.ravel(), z=Z.ravel()),
+                            pressure=lambda: rho_g * (d - Z.ravel()))
+    fx, fz = SamplingColumn(case, 0, case.forces[0]).force(model)
+    F = 0.5 * rho_g * d * d               # 70.6 N/m along +x, onto the wall's front face
+    assert abs(fx / F - 1) < 0.01 and abs(fz) < 1e-9, fx / F

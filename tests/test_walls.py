@@ -127,8 +127,9 @@ def test_still_water_force_on_the_seawall_both_methods(seawall_runs, bc):
     _, Fx, Fz, phi = _hydrostatic_face()
     F = math.hypot(Fx, Fz)
     direct, sampling, plain = f[0:2], f[2:4], f[4:6]
-    # sampling volumes (offset dx, 2dx × 2dz boxes, extrapolated to the face): measured
-    # −0.2 % (mDBC), +0.1 % (DBC) in both components: within 2 %
+    # sampling volumes (the default column: 2h × 2dz boxes centred h off the face, extrapolated
+    # to it): measured −1.2 % (mDBC), −0.8 % (DBC) in both components (with the old default, dx
+    # off the face and 2dx across, −0.2 / +0.1 %): within 2 %
     assert abs(sampling[0] / Fx - 1) < 0.02 and abs(sampling[1] / Fz - 1) < 0.02, sampling
     # direct sum over the seawall's boundary particles: resultant and vertical within 2 %
     # (measured +0.5 %, +0.2 %). The horizontal part is a quarter of the resultant on a 1:4 face

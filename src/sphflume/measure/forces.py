@@ -6,7 +6,8 @@ solid, that is the fluid's force on the solid.
 
 ``sampling``: the thesis' sampling-volume method (§5.3, eqs 5-1 … 5-5). In axes turned to the
 face — q = (r − a)·n across it, s = (r − a)·t along it (eqs 5-4, 5-5 with the origin at the
-face's end a) — a column of boxes Δq × Δs centred at q = offset is stacked along the face;
+face's end a) — a column of boxes Δq × Δs centred at q = offset is stacked along the face (by default
+2h × 2dz centred h off it: after an impact the water stands about h off a DBC wall);
 each box's arithmetic mean particle pressure p̄ acts on its length Δs of the face (eqs 5-1,
 5-2), along −n. Boxes with no particle (dry) carry nothing. Because a box centred off the
 face reads the pressure there, not on the face, a second column at twice the offset is read
@@ -37,9 +38,15 @@ class SamplingColumn:
 
     def __init__(self, case, k: int, probe):
         self.face = f = face_of(case, f"forces[{k}].face", probe.solid, probe.face)
-        dx, dz = case.resolution.dx, case.resolution.spacing_z
-        self.offset = probe.offset if probe.offset is not None else dx
-        self.dq, ds = probe.box if probe.box is not None else (2.0 * dx, 2.0 * dz)
+        dz = case.resolution.spacing_z
+        # by default the column spans [0, 2h] off the face: DBC's wall particles keep the water
+        # about h off their row after an impact (0.030–0.037 m at h = 0.03 on Ramsden's wall), where
+        # a column dx off the face and 2dx across read nothing, while still water lies at the face;
+        # 2h across holds ≈ 8 particles a box at h = 2dx, which tames the pressure noise the
+        # extrapolation doubles (tests/test_forces.py; validation/RESULTS.md)
+        h = case.resolution.h
+        self.offset = probe.offset if probe.offset is not None else h
+        self.dq, ds = probe.box if probe.box is not None else (2.0 * h, 2.0 * dz)
         s0, s1 = 0.0, f.length
         if probe.z is not None and abs(f.t[1]) > 1e-9:
             a, b = sorted(((probe.z[0] - f.a[1]) / f.t[1], (probe.z[1] - f.a[1]) / f.t[1]))

@@ -865,8 +865,8 @@ class ForceProbe(_Strict):
     method: Literal["boundary", "sampling"] = "boundary"
     width: float = Field(1.0, gt=0, description="width b the force acts on [m]")
     face: str | None = None
-    offset: float | None = Field(None, gt=0, description="sampling: column centre off the face [m]; default dx")
-    box: Pair | None = Field(None, description="sampling: box size across × along the face [m]; default 2dx × 2dz")
+    offset: float | None = Field(None, gt=0, description="sampling: column centre off the face [m]; default h, the smoothing length (DBC keeps the water about h off its wall after an impact)")
+    box: Pair | None = Field(None, description="sampling: box size across × along the face [m]; default 2h × 2dz")
     z: Pair | None = Field(None, description="sampling: height range [m]; default the whole face")
     extrapolate: bool | None = Field(None, description="sampling: extrapolate p̄ to the face from a "
                                      "second column at twice the offset; default true")
