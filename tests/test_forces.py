@@ -1,10 +1,13 @@
 """Forces on structures from the fluid's forces on their boundary particles."""
+from types import SimpleNamespace
+
 import pytest
 import numpy as np
 
 import sphflume
 from conftest import make_case
-from sphflume.measure.forces import read_forces
+from sphflume.engine.particles import FLUID
+from sphflume.measure.forces import SamplingColumn, read_forces
 
 
 @pytest.mark.slow
@@ -57,7 +60,6 @@ def test_probe_resort_keeps_forces_with_their_particles(tmp_out):
     np.testing.assert_allclose(after, before, rtol=1e-9)
 
 
-
 def test_sampling_volumes_read_the_water_a_dbc_wall_keeps_off():
     # After an impact DBC keeps the water 2–2.5 dx off a wall's face at h = 2dx (Ramsden's medium
     # frames, t = 14.0…15.0 s: 0.030–0.037 m at dx = 0.015; the wall particles keep the density the
@@ -65,12 +67,8 @@ def test_sampling_volumes_read_the_water_a_dbc_wall_keeps_off():
     # the face, 2dx across ([0, 0.03] m), then holds no particle and reads 0 (the fifteenth
     # session's Ramsden run at h = 2.5dx). The default column spans [0, 2h] (centred h off the
     # face, 2h across; its second column at 2h): it must find hydrostatic water standing 0.035 m
-    # off a vertical face and give
-    # ½ρgd² (exact here: p depends on z only, so the extrapolation adds nothing, and the boxes'
-    # edges fall between rows; 1 % allows round-off in the boxes' bounds).
-    from types import SimpleNamespace
-    from sphflume.engine.particles import FLUID
-    from sphflume.measure.forces import SamplingColumn
+    # off a vertical face and give ½ρgd² (exact here: p depends on z only, so the extrapolation
+    # adds nothing, and the boxes' edges fall between rows; 1 % allows round-off in their bounds).
     dx, d = 0.015, 0.12
     case = make_case(domain=dict(x=[0.0, 1.0], z=[0.0, 0.4]), resolution=dict(dx=dx, coef_dx=2.0),
                      fluid_regions=[dict(type="box", x=[0.0, 0.6], z=[0.0, d])],
