@@ -146,4 +146,33 @@ def test_fourtakas_hydrostatic_difference_series_equals_the_tait_law():
         for s in np.concatenate([np.linspace(-1.3 * SERIES_S_MAX, 1.3 * SERIES_S_MAX, 801), [1e-9, -1e-9]]):
             dz = s * prm.b / (prm.rho0 * prm.g)
             exact = prm.rho0 * np.expm1(np.log1p(s) / gamma)
-            assert hydrostatic_difference(prm, dz) == pytest.approx(exact, rel=1e-11, abs=1e-300), (gamma, s)
+            got = hydrostatic_difference(prm, prm.rho0, 0.0, dz)  # i at the surface: ρᵢ = ρ0, pᵢ = 0
+            assert got == pytest.approx(exact, rel=1e-11, abs=1e-300), (gamma, s)
+
+
+def test_fourtakas_hydrostatic_difference_cancels_still_water_at_every_depth():
+    # Still water as the cases start it (Tait at p = ρ0 g × depth): for i at depth dᵢ and j a
+    # support away, (ρᵢ − ρⱼ) + (ρᴴⱼ − ρᴴᵢ) must vanish, or the δ-term diffuses water at rest.
+    # From i's own state it does to round-off (1e-9 of the difference); the paper's form,
+    # ρ0[(1 + ρ0 g dz/B)^(1/γ) − 1], leaves (1 − 1/γ) ρ0 g dᵢ/B of it: 5.7 % at the bed with
+    # c0 = 10√(g d) (the test fails on it)
+    from types import SimpleNamespace
+    from sphflume.physics import eos
+    from sphflume.physics.diffusion.fourtakas import hydrostatic_difference
+    depth, gamma = 0.2, 7.0
+    c0 = 10.0 * np.sqrt(G * depth)
+    prm = SimpleNamespace(rho0=RHO, g=G, gamma=gamma, b=eos.tait_b(RHO, c0, gamma))
+    for d_i in (0.01, 0.1, 0.19):
+        for dz in (-0.04, -0.01, 0.01, 0.04):   # zᵢ − zⱼ: j below (dz > 0) or above i
+            d_j = d_i + dz
+            if d_j < 0:
+                continue
+            rho_i = eos.hydrostatic_density(d_i, RHO, G, prm.b, gamma)
+            rho_j = eos.hydrostatic_density(d_j, RHO, G, prm.b, gamma)
+            p_i = RHO * G * d_i
+            residual = (rho_i - rho_j) + hydrostatic_difference(prm, rho_i, p_i, dz)
+            assert abs(residual) < 1e-9 * abs(rho_j - rho_i), (d_i, dz, residual)
+    d_i, dz = 0.19, 0.01
+    rho_i, rho_j = (eos.hydrostatic_density(d, RHO, G, prm.b, gamma) for d in (d_i, d_i + dz))
+    paper = (rho_i - rho_j) + hydrostatic_difference(prm, RHO, 0.0, dz)
+    assert abs(paper) > 0.04 * abs(rho_j - rho_i)

@@ -241,7 +241,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         else:              # the particles' own masses, mⱼ = Vⱼρⱼ
             mv = volj * rhoj
         if kind[j] == FLUID:
-            drc += diff_pair(prm, rhoi, rhoj, dz, r2, ir2, fw, volj)
+            drc += diff_pair(prm, rhoi, rhoj, pri, dz, r2, ir2, fw, volj)
         elif wall_viscosity_scaled:  # a compile-time constant: no cost where φ = 1
             mv = mv * prm.wall_visc  # the wall's share of the viscous term (1: no-slip, 0: free-slip)
         return px, pz, mv * (vxa + sx), mv * (vza + sz), drc, cv_rate(h, dvx, dvz, dx, dz, ir2), fw * volj, dm

@@ -226,6 +226,23 @@ class Model:
         self._state()
         self._fresh = False  # the integrator moves the particles after this
         keys = self.keys_sorted
+        self._interact(prm, r)
+        sch = self.case.scheme
+        if (final and sch.shifting > 0.0) or self._surface_floor:
+            self.loops.shift_pass(prm, p.x, p.z, p.kind, self.vol, c.cell_start, keys, c.grid.ncx,
+                                  self._shift[0], self._shift[1], self._shift[2])
+        if self._surface_floor:
+            _floor_at_surface(p.kind, self._shift[2], sch.shifting_surface, prm.rho0, self.fluid_floor)
+        if final and self.case.scheme.xsph > 0.0:
+            self.loops.xsph_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys, c.grid.ncx,
+                                 r.xsx, r.xsz)
+        self.evaluations += 1
+        return r
+
+    def _interact(self, prm: loops.Params, r: Rates, own_forces: bool = True) -> None:
+        """The pair loops on the sorted, stated particles with the constants ``prm``, into the
+        rates ``r``; with ``own_forces`` the boundary treatment's own forces added to them."""
+        p, c, keys = self.particles, self.cells, self.keys_sorted
         txx, txz, tzz = self.tau
         if self.loops.uses_sps:
             self.loops.sps_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.vol, c.cell_start, keys,
@@ -236,18 +253,74 @@ class Model:
         r.a2max, r.dt_cv = self.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.pr2,
                                                self.cs, self.vol, txx, txz, tzz, self.grad, c.cell_start,
                                                keys, c.grid.ncx, r.ax, r.az, r.drho, r.dmass)
-        sch = self.case.scheme
-        if (final and sch.shifting > 0.0) or self._surface_floor:
-            self.loops.shift_pass(prm, p.x, p.z, p.kind, self.vol, c.cell_start, keys, c.grid.ncx,
-                                  self._shift[0], self._shift[1], self._shift[2])
-        if self._surface_floor:
-            _floor_at_surface(p.kind, self._shift[2], sch.shifting_surface, prm.rho0, self.fluid_floor)
-        if final and self.case.scheme.xsph > 0.0:
-            self.loops.xsph_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, c.cell_start, keys, c.grid.ncx,
-                                 r.xsx, r.xsz)
-        r.a2max = max(r.a2max, self.boundary.after_interact(self))
-        self.evaluations += 1
-        return r
+        if own_forces:
+            # the treatment adds its forces to model.rates (its interface), with the run's constants
+            saved, self.rates = self.rates, r
+            try:
+                r.a2max = max(r.a2max, self.boundary.after_interact(self))
+            finally:
+                self.rates = saved
+
+    def power_terms(self) -> dict[str, float]:
+        """The power [W/m] of each part of the equations on the fluid at the current state
+        (refreshed first), each the difference of two evaluations, with the part and without it
+        (five pair loops into scratch rates: the run's own rates and state are not touched):
+
+        - ``viscous``: Σ m v·a of the viscosity model's term (the SPS stress with it);
+        - ``diffusion``: Σ m (p/ρ²) D, the rate at which the density diffusion changes the
+          internal energy;
+        - ``walls``: Σ m v·a of the boundary treatment's own forces (mDBC's bed friction, the
+          repulsive walls' force; none for DBC);
+        - ``pressure``: Σ m [v·a_p + (p/ρ²)(dρ/dt)_p], the pressure term with continuity and
+          without gravity; a symmetric pair sum makes it vanish between fluid particles, so what
+          is left is the work of the boards and of the wall particles' pressure (and a Riemann
+          solver's dissipation, which is inside its pressure flux);
+        - ``gravity``: −Σ m g w.
+
+        The energy Σ m(|v|²/2 + g z + e(ρ)) then changes at viscous + diffusion + walls + pressure
+        (gravity is the potential energy's rate): what a run's energy does besides is the time
+        integration's, the shifting's, the filters' and the damping zones' share."""
+        self.refresh()
+        p, prm = self.particles, self.params
+        n = p.n
+        if getattr(self, "_scratch", None) is None or self._scratch[0].ax.size != n:
+            dtype = p.f.dtype
+            self._scratch = [Rates(np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(1, dtype),
+                                   np.zeros(1, dtype), np.zeros(n if self._mass_fields else 1, dtype))
+                             for _ in range(5)]
+        inviscid = dict(alpha=0.0, nu=0.0, cs_sps=0.0, ci_sps=0.0)
+        runs = ((prm, True), (prm._replace(**inviscid), True), (prm._replace(delta=0.0), True),
+                (prm._replace(delta=0.0, **inviscid), False), (prm, False))
+        for r, (q, own) in zip(self._scratch, runs):
+            self._interact(q, r, own)
+        full, no_visc, no_diff, bare, no_own = self._scratch
+        fl = p.kind == FLUID
+        m = p.row("mass")[fl] if self._mass_fields else prm.mass
+        vx, vz = p.vx[fl].astype(np.float64), p.vz[fl].astype(np.float64)
+        pr2 = self.pr2[fl].astype(np.float64)
+
+        def work(a, b=None):  # Σ m v·(a − b) over the fluid
+            ax, az = a.ax[fl].astype(np.float64), a.az[fl].astype(np.float64)
+            if b is not None:
+                ax, az = ax - b.ax[fl], az - b.az[fl]
+            return float(np.sum(m * (vx * ax + vz * az)))
+
+        return {"viscous": work(full, no_visc), "walls": work(full, no_own),
+                "diffusion": float(np.sum(m * pr2 * (full.drho[fl] - no_diff.drho[fl]))),
+                "pressure": work(bare) + float(np.sum(m * pr2 * bare.drho[fl])) + float(np.sum(m * prm.g * vz)),
+                "gravity": -float(np.sum(m * prm.g * vz))}
+
+    def energy(self) -> dict[str, float]:
+        """The fluid's kinetic, potential (from z = 0) and internal (elastic, ``eos.internal_energy``)
+        energy [J/m]."""
+        p, prm = self.particles, self.params
+        fl = p.kind == FLUID
+        m = p.row("mass")[fl] if self._mass_fields else prm.mass
+        vx, vz, rho = (a[fl].astype(np.float64) for a in (p.vx, p.vz, p.rho))
+        e = eos.internal_energy(rho, prm.rho0, prm.b, prm.gamma)
+        return {"kinetic": float(np.sum(0.5 * m * (vx * vx + vz * vz))),
+                "potential": float(np.sum(m * prm.g * p.z[fl].astype(np.float64))),
+                "internal": float(np.sum(m * e))}
 
     def refresh(self) -> None:
         """Sort the particles by cell and compute their pressure, sound speed and volume, for

@@ -8,6 +8,7 @@ from sphflume.io.folder import RunFolder
 from sphflume.measure.base import Measurement
 from sphflume.measure.boards import BoardLog
 from sphflume.measure.density import DensityLog
+from sphflume.measure.energy import EnergyLog
 from sphflume.measure.forces import ForceLog
 from sphflume.measure.frames import Frames
 from sphflume.measure.gauges import PressureProbes, WaveGauges
@@ -25,6 +26,7 @@ TABLE: tuple[type[Measurement], ...] = (
     RunupLog,          # runup.csv
     BoardLog,          # wavemakers.csv
     DensityLog,        # density.csv
+    EnergyLog,         # energy.csv (last: its extra pair loops leave the others' rates as they were)
 )
 
 

@@ -3,6 +3,8 @@ e = (ρ − ρ0)/ρ0 so that small pressures do not vanish by cancellation in fl
 """
 import math
 
+import numpy as np
+
 
 def tait_b(rho0, c0, gamma):
     """B = c0² ρ0 / γ [Pa] (eq 3-32)."""
@@ -33,3 +35,12 @@ def sound_speed(rho, rho0, c0, gamma):
 def hydrostatic_density(depth, rho0, g, b, gamma):
     """Density at ``depth`` [m] below a free surface at rest: eq 3-31 inverted at p = ρ0 g depth."""
     return density(rho0 * g * depth, rho0, b, gamma)
+
+
+def internal_energy(rho, rho0, b, gamma):
+    """Elastic energy per unit mass e(ρ) = ∫_ρ0^ρ p/ρ'² dρ' [J/kg] of eq 3-31, whose rate is
+    (p/ρ²) dρ/dt: (B/ρ0)[(s^(γ−1) − 1)/(γ−1) + 1/s − 1], s = ρ/ρ0 (≈ c0² e²/2 for small e),
+    with expm1/log1p so that the two nearly cancelling parts keep their digits; ρ a number or an
+    array."""
+    e = (rho - rho0) / rho0
+    return b / rho0 * (np.expm1((gamma - 1.0) * np.log1p(e)) / (gamma - 1.0) - e / (1.0 + e))

@@ -973,6 +973,8 @@ class Case(_Strict):
     velocity_interval: float | None = Field(None, gt=0, description="[s]; default gauge_interval")
     overtopping_interval: float | None = Field(None, gt=0, description="[s]; default gauge_interval")
     runup_interval: float | None = Field(None, gt=0, description="[s]; default gauge_interval")
+    energy_interval: float | None = Field(None, gt=0, description="[s]: the fluid's energy budget, term by term, "
+                                          "to energy.csv (five extra pair loops a sample); off unless given")
     variants: dict[str, str] = Field({}, description="the variants applied (set by the loader)")
     source: str = "<memory>"
 
