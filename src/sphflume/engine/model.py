@@ -175,6 +175,7 @@ class Model:
         no_tension = sch.fluid_tension is False
         self.fluid_floor = np.full(n, self.case.fluid.rho0 if no_tension else -math.inf, dtype)
         self._rho_filtered = np.zeros(n if self.filter_method else 1, dtype)
+        self._scratch = None  # power_terms' five sets of rates, made at its first call
 
     def load_frame(self, x, z, vx, vz, rho, kind, mass: float) -> None:
         """Replace the particles by a state computed elsewhere (a SPHysics PART file: positions
@@ -283,7 +284,7 @@ class Model:
         self.refresh()
         p, prm = self.particles, self.params
         n = p.n
-        if getattr(self, "_scratch", None) is None or self._scratch[0].ax.size != n:
+        if self._scratch is None:
             dtype = p.f.dtype
             self._scratch = [Rates(np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(n, dtype), np.zeros(1, dtype),
                                    np.zeros(1, dtype), np.zeros(n if self._mass_fields else 1, dtype))
