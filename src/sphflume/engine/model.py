@@ -275,11 +275,10 @@ class Model:
         - ``pressure``: Σ m [v·a_p + (p/ρ²)(dρ/dt)_p], the pressure term with continuity and
           without gravity; a symmetric pair sum makes it vanish between fluid particles, so what
           is left is the work of the boards and of the wall particles' pressure (and a Riemann
-          solver's dissipation, which is inside its pressure flux);
-        - ``gravity``: −Σ m g w.
+          solver's dissipation, which is inside its pressure flux).
 
         The energy Σ m(|v|²/2 + g z + e(ρ)) then changes at viscous + diffusion + walls + pressure
-        (gravity is the potential energy's rate): what a run's energy does besides is the time
+        (gravity's power is the potential energy's rate): what a run's energy does besides is the time
         integration's, the shifting's, the filters' and the damping zones' share."""
         self.refresh()
         p, prm = self.particles, self.params
@@ -308,8 +307,8 @@ class Model:
 
         return {"viscous": work(full, no_visc), "walls": work(full, no_own),
                 "diffusion": float(np.sum(m * pr2 * (full.drho[fl] - no_diff.drho[fl]))),
-                "pressure": work(bare) + float(np.sum(m * pr2 * bare.drho[fl])) + float(np.sum(m * prm.g * vz)),
-                "gravity": -float(np.sum(m * prm.g * vz))}
+                # the bare rates hold −g: its power −Σ m g w added back
+                "pressure": work(bare) + float(np.sum(m * pr2 * bare.drho[fl])) + float(np.sum(m * prm.g * vz))}
 
     def energy(self) -> dict[str, float]:
         """The fluid's kinetic, potential (from z = 0) and internal (elastic, ``eos.internal_energy``)
