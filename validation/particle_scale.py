@@ -1,0 +1,133 @@
+"""How much of a run's motion, and of its viscous loss, is at the particle scale: read from the
+run's checkpoint (its last saved state), or from its frame nearest t = T [s] (``--at``: positions,
+velocities and densities of every particle put into the checkpoint's model by particle id).
+
+    python validation/particle_scale.py RUN [--at T] [--x0 X0 --x1 X1] [--threads N]
+
+Each fluid particle's velocity is split into the first-order consistent kernel interpolate of
+the fluid's velocity at its position (``physics.interpolation``: it reproduces any linear field,
+so a wave's resolved motion passes through it) and the residual, the part no linear field over
+one kernel support carries. The script prints, over the window x0…x1 [m] and over the whole
+fluid: the kinetic energy [J/m] of each part, the rms residual against the rms speed [m/s], and
+the viscosity's power [W/m] (``Model.power_terms``) on the state as it is and on the state with
+every fluid velocity replaced by its interpolate. The difference of the two powers is the share
+the particle-scale residual draws (the power is quadratic in the velocity, so the cross term of
+the two parts goes with the residual's share), and the residual's rms by rows above the bed in the
+window.
+"""
+import argparse
+import math
+
+import numba
+import numpy as np
+
+from sphflume.engine.model import Model
+from sphflume.engine.particles import FLUID
+from sphflume.io.checkpoint import read_checkpoint
+from sphflume.io.results import Run
+from sphflume.setup.case import Case
+
+
+def velocity_interpolates(model: Model) -> tuple[np.ndarray, np.ndarray]:
+    """(u, w) [m/s]: the first-order interpolate of the fluid's velocity at every particle (its own
+    velocity where no fluid is about it)."""
+    model.refresh()
+    p, c, g, prm = model.particles, model.cells, model.cells.grid, model.params
+    px, pz = p.x.astype(np.float64), p.z.astype(np.float64)
+    out = []
+    for f in (p.vx, p.vz):
+        o = np.empty(px.size)
+        model.loops.interpolate_linear(prm, px, pz, p.x, p.z, p.kind, model.vol, np.ascontiguousarray(f), p.vx,
+                                       p.vz, c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz, False, 0.0, o)
+        out.append(o)
+    u, w = out
+    # a particle with no fluid about it (a drop) has no interpolate: its motion is its own
+    lone = ~(np.isfinite(u) & np.isfinite(w))
+    u[lone], w[lone] = p.vx[lone], p.vz[lone]
+    return u, w
+
+
+def viscous_power_by_x(model: Model, sel: np.ndarray) -> float:
+    """Σ m v·a_visc [W/m] over the fluid particles in ``sel`` (a mask over the fluid)."""
+    model.power_terms()
+    full, no_visc = model._scratch[0], model._scratch[1]
+    p = model.particles
+    fl = p.kind == FLUID
+    m = p.row("mass")[fl] if model._mass_fields else model.params.mass
+    vx, vz = p.vx[fl].astype(np.float64), p.vz[fl].astype(np.float64)
+    dax = full.ax[fl].astype(np.float64) - no_visc.ax[fl]
+    daz = full.az[fl].astype(np.float64) - no_visc.az[fl]
+    return float(np.sum((m * (vx * dax + vz * daz))[sel]))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("run")
+    ap.add_argument("--x0", type=float, default=-math.inf, help="window start [m]")
+    ap.add_argument("--x1", type=float, default=math.inf, help="window end [m]")
+    ap.add_argument("--at", type=float, help="the frame nearest this time [s] instead of the checkpoint")
+    ap.add_argument("--threads", type=int, default=1)
+    a = ap.parse_args()
+    numba.set_num_threads(a.threads)
+    arrays, meta = read_checkpoint(a.run)
+    case = Case.model_validate(meta["case"])
+    model = Model(case)
+    model.restore(arrays, meta["model"])
+    t = meta["driver"]["t"]
+    p = model.particles
+    if a.at is not None:
+        t, frame = Run(a.run).frame_near(a.at)
+        pid = p.pid
+        p.x[:], p.z[:] = frame["points"][pid, 0], frame["points"][pid, 2]
+        p.vx[:], p.vz[:] = frame["velocity"][pid, 0], frame["velocity"][pid, 2]
+        p.rho[:] = frame["density"][pid]
+        model.moved()  # sorted and refreshed for the new positions when next asked
+    fl = p.kind == FLUID
+    m = model.params.mass
+    u, w = velocity_interpolates(model)
+    vx, vz = p.vx.astype(np.float64), p.vz.astype(np.float64)
+    ru, rw = vx - u, vz - w
+    x = p.x[fl]
+    win = (x >= a.x0) & (x <= a.x1)
+    print(f"{a.run}: t = {t:.4g} s, {fl.sum()} fluid particles, window x = {a.x0:g} … {a.x1:g} m "
+          f"({win.sum()} particles)")
+    print("| over | KE [J/m] | KE of the interpolate | KE of the residual | rms speed [m/s] | rms residual [m/s] |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for label, s in (("window", win), ("all fluid", np.ones_like(win))):
+        def ke(a_, b_):
+            return float(0.5 * m * np.sum((a_[fl] ** 2 + b_[fl] ** 2)[s]))
+        n = max(int(s.sum()), 1)
+        print(f"| {label} | {ke(vx, vz):.5g} | {ke(u, w):.5g} | {ke(ru, rw):.5g} | "
+              f"{math.sqrt(ke(vx, vz) * 2 / m / n):.4g} | {math.sqrt(ke(ru, rw) * 2 / m / n):.4g} |")
+    # rows above the bed: height over the lowest fluid particle of each dx-wide column
+    dx = case.resolution.dx
+    col = np.floor((x - x.min()) / dx).astype(int)
+    bed = np.full(col.max() + 1, np.inf)
+    np.minimum.at(bed, col, p.z[fl])
+    rows = np.rint((p.z[fl] - bed[col]) / dx).astype(int)
+    rx, rz = ru[fl], rw[fl]
+    print("| rows above the bed (window) | particles | rms residual u [mm/s] | rms residual w [mm/s] |")
+    print("|---:|---:|---:|---:|")
+    top = int(rows[win].max()) if win.any() else 0
+    for k in sorted({0, 1, 2, 3, 5} | set(range(10, top + 1, 10)) | {top}):
+        s = win & (rows == k)
+        if s.any():
+            print(f"| {k} | {s.sum()} | {1e3 * math.sqrt(np.mean(rx[s] ** 2)):.3g} | "
+                  f"{1e3 * math.sqrt(np.mean(rz[s] ** 2)):.3g} |")
+    whole = np.ones_like(win)
+    as_is = (viscous_power_by_x(model, win), viscous_power_by_x(model, whole))
+    vx0, vz0 = p.vx.copy(), p.vz.copy()
+    p.vx[fl] = u[fl].astype(p.vx.dtype)
+    p.vz[fl] = w[fl].astype(p.vz.dtype)
+    model.moved()  # the walls' extrapolated velocities follow the fluid's
+    smooth = (viscous_power_by_x(model, win), viscous_power_by_x(model, whole))
+    p.vx[:], p.vz[:] = vx0, vz0
+    print("| viscous power [W/m] | the state | its velocity interpolated | the residual's share |")
+    print("|---|---:|---:|---:|")
+    for label, k in (("window", 0), ("all fluid", 1)):
+        share = 1 - smooth[k] / as_is[k] if as_is[k] else float("nan")
+        print(f"| {label} | {as_is[k]:.4g} | {smooth[k]:.4g} | {share:.1%} |")
+
+
+if __name__ == "__main__":
+    main()
