@@ -5,15 +5,17 @@ velocities and densities of every particle put into the checkpoint's model by pa
     python validation/particle_scale.py RUN [--at T] [--x0 X0 --x1 X1] [--threads N]
 
 Each fluid particle's velocity is split into the first-order consistent kernel interpolate of
-the fluid's velocity at its position (``physics.interpolation``: it reproduces any linear field,
-so a wave's resolved motion passes through it) and the residual, the part no linear field over
-one kernel support carries. The script prints, over the window x0…x1 [m] and over the whole
+the fluid's velocity at its position (``Model.interpolate``'s u and w: they reproduce any
+linear field, so a wave's resolved motion passes through it) and the residual, the part no
+linear field over one kernel support carries. The script prints, over the window x0…x1 [m] and over the whole
 fluid: the kinetic energy [J/m] of each part, the rms residual against the rms speed [m/s], and
 the viscosity's power [W/m] (``Model.power_terms``) on the state as it is and on the state with
 every fluid velocity replaced by its interpolate. The difference of the two powers is the share
 the particle-scale residual draws (the power is quadratic in the velocity, so the cross term of
 the two parts goes with the residual's share), and the residual's rms by rows above the bed in the
-window.
+window. A particle-scale zigzag is read at about 0.73 of its rms (the interpolate keeps the
+particle's own share of its kernel sum; tests/test_interpolation.py), so the residual is a lower
+bound.
 """
 import argparse
 import math
@@ -30,18 +32,11 @@ from sphflume.setup.case import Case
 
 def velocity_interpolates(model: Model) -> tuple[np.ndarray, np.ndarray]:
     """(u, w) [m/s]: the first-order interpolate of the fluid's velocity at every particle (its own
-    velocity where no fluid is about it)."""
-    model.refresh()
-    p, c, g, prm = model.particles, model.cells, model.cells.grid, model.params
-    px, pz = p.x.astype(np.float64), p.z.astype(np.float64)
-    out = []
-    for f in (p.vx, p.vz):
-        o = np.empty(px.size)
-        model.loops.interpolate_linear(prm, px, pz, p.x, p.z, p.kind, model.vol, np.ascontiguousarray(f), p.vx,
-                                       p.vz, c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz, False, 0.0, o)
-        out.append(o)
-    u, w = out
-    # a particle with no fluid about it (a drop) has no interpolate: its motion is its own
+    velocity where no water is about it: a drop)."""
+    model.refresh()  # sorted first, so that the points are the particles in their current order
+    p = model.particles
+    got = model.interpolate(p.x, p.z, ("u", "w"))
+    u, w = got["u"], got["w"]
     lone = ~(np.isfinite(u) & np.isfinite(w))
     u[lone], w[lone] = p.vx[lone], p.vz[lone]
     return u, w

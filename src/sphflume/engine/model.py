@@ -35,8 +35,11 @@ _displacement = loops.jit_formula(shifting.displacement)  # with the surface ram
 
 #: Fields ``Model.interpolate`` can compute at points.
 #: fraction: Σ Vⱼ Wⱼ over the fluid (1 inside the water, ½ at the surface) [-];
-#: pressure: first-order consistent interpolate of p [Pa] (NaN where dry, Σ VW < ``WET_MIN``).
-INTERPOLATED = ("fraction", "pressure")
+#: pressure: first-order consistent interpolate of p [Pa] (NaN where dry, Σ VW < ``WET_MIN``);
+#: u, w: first-order consistent interpolates of the fluid's velocity [m/s] over the fluid
+#: particles alone (NaN where dry): exact for a linear field, so what a particle's own velocity
+#: differs by is motion at the particle scale (validation/particle_scale.py).
+INTERPOLATED = ("fraction", "pressure", "u", "w")
 
 
 @dataclass
@@ -380,6 +383,12 @@ class Model:
             self.loops.interpolate_linear(prm, px, pz, p.x, p.z, p.kind, self.vol, self.pressure(), p.vx, p.vz,
                                           c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz,
                                           self.boundary.pressure_over_boundary, WET_MIN, out["pressure"])
+        for name, f in (("u", p.vx), ("w", p.vz)):
+            if name in fields:
+                out[name] = np.empty(px.size)
+                self.loops.interpolate_linear(prm, px, pz, p.x, p.z, p.kind, self.vol, f, p.vx, p.vz,
+                                              c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz, False, WET_MIN,
+                                              out[name])
         return out
 
     def solid_force(self, solid: int, where=None) -> tuple[float, float]:
