@@ -7,8 +7,8 @@ velocities and densities of every particle put into the checkpoint's model by pa
 Each fluid particle's velocity is split into the first-order consistent kernel interpolate of
 the fluid's velocity at its position (``Model.interpolate``'s u and w: they reproduce any
 linear field, so a wave's resolved motion passes through it) and the residual, the part no
-linear field over one kernel support carries. The script prints, over the window x0…x1 [m] and over the whole
-fluid: the kinetic energy [J/m] of each part, the rms residual against the rms speed [m/s], and
+linear field over one kernel support carries. The script prints, over the window x0…x1 [m]
+and over the whole fluid: the kinetic energy [J/m] of each part, the rms residual against the rms speed [m/s], and
 the viscosity's power [W/m] (``Model.power_terms``) on the state as it is and on the state with
 every fluid velocity replaced by its interpolate. The difference of the two powers is the share
 the particle-scale residual draws (the power is quadratic in the velocity, so the cross term of
@@ -42,8 +42,9 @@ def velocity_interpolates(model: Model) -> tuple[np.ndarray, np.ndarray]:
     return u, w
 
 
-def viscous_power_by_x(model: Model, sel: np.ndarray) -> float:
-    """Σ m v·a_visc [W/m] over the fluid particles in ``sel`` (a mask over the fluid)."""
+def viscous_power(model: Model) -> np.ndarray:
+    """m v·a_visc [W/m] of every fluid particle, in the current order (``Model.power_terms``'
+    difference of the evaluations with and without the viscous term)."""
     model.power_terms()
     full, no_visc = model._scratch[0], model._scratch[1]
     p = model.particles
@@ -52,7 +53,7 @@ def viscous_power_by_x(model: Model, sel: np.ndarray) -> float:
     vx, vz = p.vx[fl].astype(np.float64), p.vz[fl].astype(np.float64)
     dax = full.ax[fl].astype(np.float64) - no_visc.ax[fl]
     daz = full.az[fl].astype(np.float64) - no_visc.az[fl]
-    return float(np.sum((m * (vx * dax + vz * daz))[sel]))
+    return m * (vx * dax + vz * daz)
 
 
 def main():
@@ -77,9 +78,9 @@ def main():
         p.vx[:], p.vz[:] = frame["velocity"][pid, 0], frame["velocity"][pid, 2]
         p.rho[:] = frame["density"][pid]
         model.moved()  # sorted and refreshed for the new positions when next asked
+    u, w = velocity_interpolates(model)  # sorts the particles: every mask is taken after it
     fl = p.kind == FLUID
     m = model.params.mass
-    u, w = velocity_interpolates(model)
     vx, vz = p.vx.astype(np.float64), p.vz.astype(np.float64)
     ru, rw = vx - u, vz - w
     x = p.x[fl]
@@ -109,14 +110,15 @@ def main():
         if s.any():
             print(f"| {k} | {s.sum()} | {1e3 * math.sqrt(np.mean(rx[s] ** 2)):.3g} | "
                   f"{1e3 * math.sqrt(np.mean(rz[s] ** 2)):.3g} |")
-    whole = np.ones_like(win)
-    as_is = (viscous_power_by_x(model, win), viscous_power_by_x(model, whole))
-    vx0, vz0 = p.vx.copy(), p.vz.copy()
+    pw = viscous_power(model)
+    as_is = (float(pw[win].sum()), float(pw.sum()))
     p.vx[fl] = u[fl].astype(p.vx.dtype)
     p.vz[fl] = w[fl].astype(p.vz.dtype)
-    model.moved()  # the walls' extrapolated velocities follow the fluid's
-    smooth = (viscous_power_by_x(model, win), viscous_power_by_x(model, whole))
-    p.vx[:], p.vz[:] = vx0, vz0
+    # the walls' extrapolated velocities follow the fluid's; the positions have not moved, so
+    # the refresh this asks for keeps the particles' order and the masks above hold
+    model.moved()
+    pw = viscous_power(model)
+    smooth = (float(pw[win].sum()), float(pw.sum()))
     print("| viscous power [W/m] | the state | its velocity interpolated | the residual's share |")
     print("|---|---:|---:|---:|")
     for label, k in (("window", 0), ("all fluid", 1)):
