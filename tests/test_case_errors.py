@@ -79,6 +79,9 @@ CASES = [
      "scheme", "use integrator = 'symplectic'"),
     ("vila_with_filter", 'viscosity = "artificial"\nalpha = 0.02', 'viscosity = "laminar"\nriemann = "vila"\ndensity_filter = "mls"',
      "scheme", "no density_filter"),
+    # Antuono's δ-term puts the dynamic density's gradient where the reconstruction reads the total's
+    ("antuono_with_riemann", 'viscosity = "artificial"\nalpha = 0.02',
+     'viscosity = "laminar"\nriemann = "parshikov"\ndensity_diffusion = "antuono"', "scheme", "use 'fourtakas' or 'none'"),
     ("gauge_outside_domain", 'name = "t"', 'name = "t"\ngauge_interval = 0.01\ngauges = [{name = "g1", x = 3.0}]',
      "", "gauges[0] (g1): x = 3.0 is outside the domain"),
     ("gauges_without_interval", 'name = "t"', 'name = "t"\ngauges = [{name = "g1", x = 0.5}]', "", "gauge_interval"),

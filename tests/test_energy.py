@@ -66,22 +66,32 @@ def test_energy_budget_closes_on_a_dam_break_and_leaves_the_run_alone(tmp_path):
     assert abs(e1["unaccounted"]) < 1e-3 * spent, (e1["unaccounted"], spent)
 
 
-def test_still_water_gives_the_density_diffusion_no_work():
+@pytest.mark.parametrize("diffusion", ["fourtakas", "antuono"])
+def test_still_water_gives_the_density_diffusion_no_work(diffusion):
     # Fourtakas' δ-term on still water as the cases start it (Tait at p = ρ0 g × depth): with
     # the hydrostatic difference taken from each particle's own state the term vanishes, rows at
     # the bed included, so it does no work. With the paper's form (the water's compressibility at
     # the surface at every depth) the bed row, whose neighbours are all above it, gained
     # 5 kg/m³/s and the term fed this 1 m tank ~0.1 W/m (measured on the Hsiao & Lin preview:
     # 2.1 W/m over its 15 m). The bound, 1e-6 W/m, is round-off over 500 particles' rates.
+    # Antuono's term is taken on the same dynamic density, so it vanishes too, its gradients
+    # included; on the total density it would not: Tait's still water is not linear in depth
+    # (its gradient grows 4 % over this tank), and that curvature gave the bed row 0.3 kg/m³/s
     from sphflume.engine.model import Model
     from sphflume.engine.particles import FLUID
     case = make_case(domain=dict(x=[0.0, 1.0], z=[0.0, 0.4]), resolution=dict(dx=0.02, coef_dx=2.0),
-                     eos=dict(coef_sound=10.0), scheme=dict(density_diffusion="fourtakas"),
+                     eos=dict(coef_sound=10.0), scheme=dict(density_diffusion=diffusion),
                      fluid_regions=[dict(type="still_water", level=0.2)],
                      solids=[dict(type="tank", x=[0.0, 1.0], z=[0.0, 0.4])])
     model = Model(case)
     power = model.power_terms()
     full, _, no_diffusion = model._scratch[:3]
     fluid = model.particles.kind == FLUID
-    assert np.abs(full.drho[fluid] - no_diffusion.drho[fluid]).max() < 1e-9  # kg/m³/s
+    d = np.abs(full.drho[fluid] - no_diffusion.drho[fluid])
+    assert d.max() < 1e-9, d.max()  # kg/m³/s
     assert abs(power["diffusion"]) < 1e-6, power
+    # the per-particle form sums to the totals (the same rates, summed in one order)
+    per = model.power_terms(per_particle=True)
+    for k, v in power.items():
+        assert per[k].shape == (fluid.sum(),)
+        assert abs(float(np.sum(per[k])) - v) <= 1e-12 * max(1.0, abs(v)), (k, v)

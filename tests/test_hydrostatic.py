@@ -102,6 +102,8 @@ OPTIONS = {
     # same noise), one with XSPH and one with shifting
     "shepard+xsph": (dict(density_filter="shepard", density_diffusion="none", xsph=0.5), None, 0.01),
     "mls+shifting": (dict(density_filter="mls", density_diffusion="none", shifting=2.0), None, 0.01),
+    # Antuono's δ-term (its renormalised gradients cancel the hydrostatic gradient itself)
+    "antuono": (dict(density_diffusion="antuono"), None, 0.01),
     # (the kernel gradient correction: tests/test_kernel_correction.py, at the issue's 0.3 %)
 }
 #: options whose bottom pressure the issue bounds at 2 % (issue 13: Riemann and each filter)

@@ -34,8 +34,8 @@ def test_corrected_gradient_of_a_linear_field_is_exact_on_disordered_particles(t
     m.moved()
     m.refresh()
     cl = m.cells
-    m.loops.gradient_pass(m.params, p.x, p.z, p.vx, p.vz, p.rho, p.kind, m.vol, cl.cell_start, m.keys_sorted,
-                          cl.grid.ncx, m.grad)
+    m.loops.gradient_pass(m.params, p.x, p.z, p.vx, p.vz, p.rho, m.pr2, p.kind, m.vol, cl.cell_start,
+                          m.keys_sorted, cl.grid.ncx, m.grad)
     fl = p.kind == FLUID
     done = fl & (np.abs(m.grad).sum(axis=0) > 0)
     assert done.sum() > 0.7 * fl.sum()  # most particles are corrected (all but the surface ones)

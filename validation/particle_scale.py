@@ -43,17 +43,8 @@ def velocity_interpolates(model: Model) -> tuple[np.ndarray, np.ndarray]:
 
 
 def viscous_power(model: Model) -> np.ndarray:
-    """m v·a_visc [W/m] of every fluid particle, in the current order (``Model.power_terms``'
-    difference of the evaluations with and without the viscous term)."""
-    model.power_terms()
-    full, no_visc = model._scratch[0], model._scratch[1]
-    p = model.particles
-    fl = p.kind == FLUID
-    m = p.row("mass")[fl] if model._mass_fields else model.params.mass
-    vx, vz = p.vx[fl].astype(np.float64), p.vz[fl].astype(np.float64)
-    dax = full.ax[fl].astype(np.float64) - no_visc.ax[fl]
-    daz = full.az[fl].astype(np.float64) - no_visc.az[fl]
-    return m * (vx * dax + vz * daz)
+    """m v·a_visc [W/m] of every fluid particle, in the current order (``Model.power_terms``)."""
+    return model.power_terms(per_particle=True)["viscous"]
 
 
 def main():

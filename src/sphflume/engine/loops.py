@@ -169,7 +169,17 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
     flux_pair = jit_formula(rmod.pair)
     # a fluid–wall pair: the module's own wall form where it has one (no mass through a wall)
     flux_wall = jit_formula(getattr(rmod, "wall_pair", rmod.pair))
-    use_grad = rmod.USES_GRADIENTS
+    # corrected gradients for the Riemann solver's reconstruction or the δ-term's linear part; a
+    # surface particle's (det M ≈ ¼) is trusted by the δ-term, not by the reconstruction
+    # (the schema allows one of them at a time: their density gradients differ)
+    use_grad = rmod.USES_GRADIENTS or dmod.USES_GRADIENTS
+    det_min = GRADIENT_DET_MIN if rmod.USES_GRADIENTS else getattr(dmod, "GRADIENT_DET_MIN", GRADIENT_DET_MIN)
+    if hasattr(dmod, "gradient_difference"):  # the δ-term's own density difference (ρᵈⱼ − ρᵈᵢ)
+        grad_difference = jit_formula(dmod.gradient_difference)
+    else:
+        @nb.njit(inline="always", **OPTS)
+        def grad_difference(prm, rho_i, rho_j, pr2_i, dz):
+            return rho_j - rho_i
     per_unit_mass = rmod.PER_UNIT_MASS    # the pair's acceleration is per unit mⱼ (else the acceleration)
     exchanges_mass = rmod.EXCHANGES_MASS  # the pair also gives j's share of (dmᵢ/dt)/Vᵢ
     if exchanges_mass and correction != "none":
@@ -241,7 +251,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         else:              # the particles' own masses, mⱼ = Vⱼρⱼ
             mv = volj * rhoj
         if kind[j] == FLUID:
-            drc += diff_pair(prm, rhoi, rhoj, pri, dz, r2, ir2, fw, volj)
+            drc += diff_pair(prm, rhoi, rhoj, pri, dx, dz, r2, ir2, fw, volj, gi, gj)
         elif wall_viscosity_scaled:  # a compile-time constant: no cost where φ = 1
             mv = mv * prm.wall_visc  # the wall's share of the viscous term (1: no-slip, 0: free-slip)
         return px, pz, mv * (vxa + sx), mv * (vza + sz), drc, cv_rate(h, dvx, dvz, dx, dz, ir2), fw * volj, dm
@@ -422,9 +432,9 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         @nb.njit(inline="always", **OPTS)
         def grad_visit(acc, j, dx, dz, r2, d):
             mxx, mxz, mzz, rx, rz, ux, uz, wx, wz = acc
-            prm, rhoi, vxi, vzi, vx, vz, rho, vol = d
+            prm, rhoi, pr2i, vxi, vzi, vx, vz, rho, vol = d
             fw = kf(math.sqrt(r2), prm.h) * vol[j]
-            drh = (rho[j] - rhoi) * fw
+            drh = grad_difference(prm, rhoi, rho[j], pr2i, dz) * fw
             du = (vx[j] - vxi) * fw
             dw = (vz[j] - vzi) * fw
             return (mxx - fw * dx * dx, mxz - fw * dx * dz, mzz - fw * dz * dz, rx + drh * dx, rz + drh * dz,
@@ -433,10 +443,11 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         grad_walk = neighbour_walk(grad_visit, True)
 
         @nb.njit(parallel=True, **OPTS)
-        def gradient_pass(prm, x, z, vx, vz, rho, kind, vol, cell_start, keys, ncx, grad):
+        def gradient_pass(prm, x, z, vx, vz, rho, pr2, kind, vol, cell_start, keys, ncx, grad):
             """Corrected gradients (∂ρ/∂x, ∂ρ/∂z, ∂u/∂x, ∂u/∂z, ∂w/∂x, ∂w/∂z) of every fluid
-            particle into grad[0…5] [kg/m⁴, 1/s]; zero for boundary particles and where
-            det M < ``GRADIENT_DET_MIN``."""
+            particle into grad[0…5] [kg/m⁴, 1/s] (of the dynamic density ρ − ρᴴ where the δ-term
+            asks for it: its ``gradient_difference``); zero for boundary particles and where
+            det M < ``GRADIENT_DET_MIN`` (the δ-term's own bound where it uses them)."""
             for i in nb.prange(x.size):
                 for k in range(6):
                     grad[k, i] = 0.0
@@ -446,9 +457,9 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
                 z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
                 mxx, mxz, mzz, rx, rz, ux, uz, wx, wz = grad_walk(
                     x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx, z9,
-                    (prm, rho[i], vx[i], vz[i], vx, vz, rho, vol))
+                    (prm, rho[i], pr2[i], vx[i], vz[i], vx, vz, rho, vol))
                 det = mxx * mzz - mxz * mxz
-                if det < GRADIENT_DET_MIN:
+                if det < det_min:
                     continue
                 inv = 1.0 / det
                 grad[0, i], grad[1, i] = sym_solve(mxx, mxz, mzz, inv, rx, rz)

@@ -167,7 +167,7 @@ class Model:
         self._p = np.zeros(n, dtype)    # pressure [Pa], on demand
         m = n if self.loops.uses_sps else 1
         self.tau = [np.zeros(m, dtype) for _ in range(3)]
-        # corrected gradients of ρ, u, w (Riemann solver's reconstruction), recomputed every evaluation
+        # corrected gradients of ρ, u, w (Riemann solver's reconstruction, Antuono's δ-term), recomputed every evaluation
         self.grad = np.zeros((6, n if self.loops.uses_gradients else 1), dtype)
         self.keys_sorted = np.empty(n, np.uint32)
         # particle shifting and the free surface: ∇C (x, z) and ∇·r of the last evaluation
@@ -252,8 +252,8 @@ class Model:
             self.loops.sps_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.vol, c.cell_start, keys,
                                 c.grid.ncx, txx, txz, tzz)
         if self.loops.uses_gradients:
-            self.loops.gradient_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.vol, c.cell_start, keys,
-                                     c.grid.ncx, self.grad)
+            self.loops.gradient_pass(prm, p.x, p.z, p.vx, p.vz, p.rho, self.pr2, p.kind, self.vol, c.cell_start,
+                                     keys, c.grid.ncx, self.grad)
         r.a2max, r.dt_cv = self.loops.interact(prm, p.x, p.z, p.vx, p.vz, p.rho, p.kind, self.pr2,
                                                self.cs, self.vol, txx, txz, tzz, self.grad, c.cell_start,
                                                keys, c.grid.ncx, r.ax, r.az, r.drho, r.dmass)
@@ -265,10 +265,12 @@ class Model:
             finally:
                 self.rates = saved
 
-    def power_terms(self) -> dict[str, float]:
+    def power_terms(self, per_particle: bool = False) -> dict[str, float] | dict[str, np.ndarray]:
         """The power [W/m] of each part of the equations on the fluid at the current state
         (refreshed first), each the difference of two evaluations, with the part and without it
-        (five pair loops into scratch rates: the run's own rates and state are not touched):
+        (five pair loops into scratch rates: the run's own rates and state are not touched).
+        With ``per_particle`` each term is an array, one power per fluid particle in the current
+        (sorted) order, whose sum is the term: where in the water a term does its work.
 
         - ``viscous``: Σ m v·a of the viscosity model's term (the SPS stress with it);
         - ``diffusion``: Σ m (p/ρ²) D, the rate at which the density diffusion changes the
@@ -302,16 +304,19 @@ class Model:
         vx, vz = p.vx[fl].astype(np.float64), p.vz[fl].astype(np.float64)
         pr2 = self.pr2[fl].astype(np.float64)
 
-        def work(a, b=None):  # Σ m v·(a − b) over the fluid
+        def work(a, b=None):  # m v·(a − b) of each fluid particle
             ax, az = a.ax[fl].astype(np.float64), a.az[fl].astype(np.float64)
             if b is not None:
                 ax, az = ax - b.ax[fl], az - b.az[fl]
-            return float(np.sum(m * (vx * ax + vz * az)))
+            return m * (vx * ax + vz * az)
 
-        return {"viscous": work(full, no_visc), "walls": work(full, no_own),
-                "diffusion": float(np.sum(m * pr2 * (full.drho[fl] - no_diff.drho[fl]))),
-                # the bare rates hold −g: its power −Σ m g w added back
-                "pressure": work(bare) + float(np.sum(m * pr2 * bare.drho[fl])) + float(np.sum(m * prm.g * vz))}
+        terms = {"viscous": work(full, no_visc), "walls": work(full, no_own),
+                 "diffusion": m * pr2 * (full.drho[fl] - no_diff.drho[fl]),
+                 # the bare rates hold −g: its power −m g w added back
+                 "pressure": work(bare) + m * pr2 * bare.drho[fl] + m * prm.g * vz}
+        if per_particle:
+            return terms
+        return {k: float(np.sum(v)) for k, v in terms.items()}
 
     def energy(self) -> dict[str, float]:
         """The fluid's kinetic, potential (from z = 0) and internal (elastic, ``eos.internal_energy``)

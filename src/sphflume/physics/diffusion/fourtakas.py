@@ -21,6 +21,8 @@ preview, ``measure.energy``) and the water rose 0.36 mm in 5 s at the thesis' sp
 import math
 
 
+USES_GRADIENTS = False  # the pair needs no corrected gradients
+
 SERIES_S_MAX = 0.05  # |s| below which the series is used (see hydrostatic_difference)
 
 
@@ -48,7 +50,7 @@ def hydrostatic_difference(prm, rho_i, p_i, dz):
     return rho_i * math.expm1(math.log1p(s) / prm.gamma)
 
 
-def pair(prm, rho_i, rho_j, pr2_i, dz, r2, ir2, fw, vol_j):
+def pair(prm, rho_i, rho_j, pr2_i, dx, dz, r2, ir2, fw, vol_j, gi, gj):
     """Contribution of j to dρᵢ/dt [kg/m³/s]."""
     drho_h = hydrostatic_difference(prm, rho_i, pr2_i * rho_i * rho_i, dz)
     return (2.0 * prm.delta * prm.h * prm.c0 * ((rho_i - rho_j) + drho_h)

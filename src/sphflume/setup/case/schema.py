@@ -275,6 +275,10 @@ class Scheme(_Strict):
                              "'laminar_sps' with it, not 'artificial' (SPHysics refuses the pair too)")
         if self.beta is not None and not has_riemann:
             raise ValueError("beta is the Riemann solver's slope limiter: it needs riemann = 'parshikov' or 'vila'")
+        if has_riemann and self.density_diffusion == "antuono":
+            raise ValueError(f"density_diffusion = 'antuono' subtracts the gradient of the dynamic density, which "
+                             f"takes the slot of the total density's gradient that riemann = '{self.riemann}' "
+                             "reconstructs with: use 'fourtakas' or 'none' with a Riemann solver")
         if riemann.get(self.riemann).EXCHANGES_MASS:
             # the particles' masses change: every formula that takes them equal is refused with it
             if self.integrator not in ("symplectic", "predictor_corrector"):
@@ -289,7 +293,7 @@ class Scheme(_Strict):
         if self.alpha is not None and self.viscosity != "artificial":
             raise ValueError(f"alpha applies to viscosity = 'artificial' only, not '{self.viscosity}'")
         if self.delta is not None and self.density_diffusion == "none":
-            raise ValueError("delta applies only when density_diffusion is 'molteni' or 'fourtakas'")
+            raise ValueError("delta applies only when density_diffusion is 'molteni', 'fourtakas' or 'antuono'")
         if self.wall_friction != "none" and (self.boundary != "mdbc" or self.wall_velocity != "free_slip"):
             raise ValueError(f"wall_friction = '{self.wall_friction}' is the shear of walls that are otherwise "
                              f"free-slip: it needs boundary = 'mdbc' with wall_velocity = 'free_slip' (got boundary "
