@@ -12,22 +12,18 @@ and over the whole fluid: the kinetic energy [J/m] of each part, the rms residua
 the viscosity's power [W/m] (``Model.power_terms``) on the state as it is and on the state with
 every fluid velocity replaced by its interpolate. The difference of the two powers is the share
 the particle-scale residual draws (the power is quadratic in the velocity, so the cross term of
-the two parts goes with the residual's share), and the residual's rms by rows above the bed in the
-window. A particle-scale zigzag is read at about 0.73 of its rms (the interpolate keeps the
+the two parts goes with the residual's share), the residual's rms by rows above the bed in the
+window, and the δ-term's power by rows below the surface. A particle-scale zigzag is read at about 0.73 of its rms (the interpolate keeps the
 particle's own share of its kernel sum; tests/test_interpolation.py), so the residual is a lower
 bound.
 """
-import argparse
 import math
 
-import numba
 import numpy as np
 
+import run_state
 from sphflume.engine.model import Model
 from sphflume.engine.particles import FLUID
-from sphflume.io.checkpoint import read_checkpoint
-from sphflume.io.results import Run
-from sphflume.setup.case import Case
 
 
 def velocity_interpolates(model: Model) -> tuple[np.ndarray, np.ndarray]:
@@ -48,27 +44,9 @@ def viscous_power(model: Model) -> np.ndarray:
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("run")
-    ap.add_argument("--x0", type=float, default=-math.inf, help="window start [m]")
-    ap.add_argument("--x1", type=float, default=math.inf, help="window end [m]")
-    ap.add_argument("--at", type=float, help="the frame nearest this time [s] instead of the checkpoint")
-    ap.add_argument("--threads", type=int, default=1)
-    a = ap.parse_args()
-    numba.set_num_threads(a.threads)
-    arrays, meta = read_checkpoint(a.run)
-    case = Case.model_validate(meta["case"])
-    model = Model(case)
-    model.restore(arrays, meta["model"])
-    t = meta["driver"]["t"]
+    a = run_state.arguments(__doc__)
+    case, model, t = run_state.load(a.run, a.at)
     p = model.particles
-    if a.at is not None:
-        t, frame = Run(a.run).frame_near(a.at)
-        pid = p.pid
-        p.x[:], p.z[:] = frame["points"][pid, 0], frame["points"][pid, 2]
-        p.vx[:], p.vz[:] = frame["velocity"][pid, 0], frame["velocity"][pid, 2]
-        p.rho[:] = frame["density"][pid]
-        model.moved()  # sorted and refreshed for the new positions when next asked
     u, w = velocity_interpolates(model)  # sorts the particles: every mask is taken after it
     fl = p.kind == FLUID
     m = model.params.mass
@@ -88,10 +66,8 @@ def main():
               f"{math.sqrt(ke(vx, vz) * 2 / m / n):.4g} | {math.sqrt(ke(ru, rw) * 2 / m / n):.4g} |")
     # rows above the bed: height over the lowest fluid particle of each dx-wide column
     dx = case.resolution.dx
+    rows = run_state.rows_above_bed(x, p.z[fl], dx)
     col = np.floor((x - x.min()) / dx).astype(int)
-    bed = np.full(col.max() + 1, np.inf)
-    np.minimum.at(bed, col, p.z[fl])
-    rows = np.rint((p.z[fl] - bed[col]) / dx).astype(int)
     rx, rz = ru[fl], rw[fl]
     print("| rows above the bed (window) | particles | rms residual u [mm/s] | rms residual w [mm/s] |")
     print("|---:|---:|---:|---:|")
@@ -101,8 +77,20 @@ def main():
         if s.any():
             print(f"| {k} | {s.sum()} | {1e3 * math.sqrt(np.mean(rx[s] ** 2)):.3g} | "
                   f"{1e3 * math.sqrt(np.mean(rz[s] ** 2)):.3g} |")
-    pw = viscous_power(model)
+    terms = model.power_terms(per_particle=True)
+    pw = terms["viscous"]
     as_is = (float(pw[win].sum()), float(pw.sum()))
+    # the δ-term's power by rows below the surface (the column's top particle): where the term
+    # moves density, and whether it feeds the fluid energy there (its power is m (p/ρ²) D)
+    surf = np.full(col.max() + 1, -np.inf)
+    np.maximum.at(surf, col, p.z[fl])
+    below = np.rint((surf[col] - p.z[fl]) / dx).astype(int)
+    pd = terms["diffusion"]
+    print("| δ-term's power [W/m] | top 2 rows | rows 2–5 below the surface | deeper | total |")
+    print("|---|---:|---:|---:|---:|")
+    for label, s in (("window", win), ("all fluid", np.ones_like(win))):
+        parts = [float(pd[s & band].sum()) for band in (below < 2, (below >= 2) & (below <= 5), below > 5)]
+        print(f"| {label} | " + " | ".join(f"{v:.4g}" for v in parts) + f" | {float(pd[s].sum()):.4g} |")
     p.vx[fl] = u[fl].astype(p.vx.dtype)
     p.vz[fl] = w[fl].astype(p.vz.dtype)
     # the walls' extrapolated velocities follow the fluid's; the positions have not moved, so
