@@ -6,7 +6,7 @@ truncated (the free surface, the bed):
 Dᵢ = δ h c0 Σⱼ ψᵢⱼ·∇ᵢWᵢⱼ Vⱼ,  ψᵢⱼ = 2(ρᵈⱼ − ρᵈᵢ) xⱼᵢ/rᵢⱼ² − (⟨∇ρᵈ⟩ᴸᵢ + ⟨∇ρᵈ⟩ᴸⱼ)   (Antuono et al. 2010, eq 9)
 
 with ρᵈ = ρ − ρᴴ and ρᵈᵢ − ρᵈⱼ = (ρᵢ − ρⱼ) + (ρᴴⱼ − ρᴴᵢ) from i's own state
-(``fourtakas.hydrostatic_difference``). ⟨∇ρᵈ⟩ᴸ = M⁻¹ Σⱼ Vⱼ (ρᵈⱼ − ρᵈᵢ) ∇ᵢWᵢⱼ is the gradient
+(``fourtakas.dynamic_difference``). ⟨∇ρᵈ⟩ᴸ = M⁻¹ Σⱼ Vⱼ (ρᵈⱼ − ρᵈᵢ) ∇ᵢWᵢⱼ is the gradient
 pass's (Bonet & Lok's renormalisation over the fluid), with ``gradient_difference`` as its
 density difference. Both parts of ψᵢⱼ·∇ᵢWᵢⱼ carry the Molteni term's close-pair factor
 r²/(r² + η²): on the first part only it would leave 2a·xᵢⱼ η²/(r² + η²) of a linear field a·x.
@@ -19,7 +19,7 @@ the support cut by the free surface the Molteni sum of a linear field is not zer
 & Lin preview it moved density from the two top rows to 2–5 rows down, where the pressure is
 higher, and fed the fluid +0.73 W/m (validation/RESULTS.md, the energy budget).
 """
-from sphflume.physics.diffusion.fourtakas import hydrostatic_difference
+from sphflume.physics.diffusion.fourtakas import dynamic_difference
 
 USES_GRADIENTS = True
 
@@ -32,12 +32,12 @@ GRADIENT_DET_MIN = 0.1
 def gradient_difference(prm, rho_i, rho_j, pr2_i, dz):
     """ρᵈⱼ − ρᵈᵢ [kg/m³], the dynamic density difference whose renormalised gradient the term
     subtracts; dz = zᵢ − zⱼ [m], pr2_i = pᵢ/ρᵢ² [Pa·m⁶/kg²]."""
-    return (rho_j - rho_i) - hydrostatic_difference(prm, rho_i, pr2_i * rho_i * rho_i, dz)
+    return -dynamic_difference(prm, rho_i, rho_j, pr2_i, dz)
 
 
 def pair(prm, rho_i, rho_j, pr2_i, dx, dz, r2, ir2, fw, vol_j, gi, gj):
     """Contribution of j to dρᵢ/dt [kg/m³/s]; gi, gj: the corrected gradients (∂ρᵈ/∂x, ∂ρᵈ/∂z,
     …) of i and j [kg/m⁴]; dx, dz = xᵢ − xⱼ [m]."""
-    dyn = (rho_i - rho_j) + hydrostatic_difference(prm, rho_i, pr2_i * rho_i * rho_i, dz)  # ρᵈᵢ − ρᵈⱼ
     lin = (gi[0] + gj[0]) * dx + (gi[1] + gj[1]) * dz   # (⟨∇ρᵈ⟩ᵢ + ⟨∇ρᵈ⟩ⱼ)·xᵢⱼ
-    return prm.delta * prm.h * prm.c0 * (2.0 * dyn - lin) * fw * r2 * ir2 * vol_j
+    return (prm.delta * prm.h * prm.c0 * (2.0 * dynamic_difference(prm, rho_i, rho_j, pr2_i, dz) - lin)
+            * fw * r2 * ir2 * vol_j)

@@ -50,8 +50,13 @@ def hydrostatic_difference(prm, rho_i, p_i, dz):
     return rho_i * math.expm1(math.log1p(s) / prm.gamma)
 
 
+def dynamic_difference(prm, rho_i, rho_j, pr2_i, dz):
+    """ρᵈᵢ − ρᵈⱼ = (ρᵢ − ρⱼ) + (ρᴴⱼ − ρᴴᵢ) [kg/m³], the difference of the densities less their
+    hydrostatic parts, from i's state (pr2_i = pᵢ/ρᵢ² [Pa·m⁶/kg²], dz = zᵢ − zⱼ [m])."""
+    return (rho_i - rho_j) + hydrostatic_difference(prm, rho_i, pr2_i * rho_i * rho_i, dz)
+
+
 def pair(prm, rho_i, rho_j, pr2_i, dx, dz, r2, ir2, fw, vol_j, gi, gj):
     """Contribution of j to dρᵢ/dt [kg/m³/s]."""
-    drho_h = hydrostatic_difference(prm, rho_i, pr2_i * rho_i * rho_i, dz)
-    return (2.0 * prm.delta * prm.h * prm.c0 * ((rho_i - rho_j) + drho_h)
+    return (2.0 * prm.delta * prm.h * prm.c0 * dynamic_difference(prm, rho_i, rho_j, pr2_i, dz)
             * fw * r2 * ir2 * vol_j)
