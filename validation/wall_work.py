@@ -19,7 +19,8 @@ the reflection of a fluid particle, with its pressure and mirrored velocity) mak
 vanish pair by pair; mDBC's wall is a fixed lattice whose pressure is the fluid's *extrapolated*
 (linearly continued, not mirrored) and whose velocity is mirrored. The script prints the three
 parts over the window x0…x1 [m] and over the fluid, and by rows above the bed in the window, and
-checks their sum against ``Model.power_terms``.
+checks their sum against ``Model.power_terms``. With mDBC each part is also split by the wall
+particle's ghost: full (its support at least half in the water) or thin (a film, a jet, a splash).
 """
 import math
 
@@ -32,39 +33,63 @@ from sphflume.engine.particles import FLUID
 from sphflume.physics import kernels
 
 
+#: A wall particle's ghost is "thin" where the fluid fraction Σ Vⱼ Wⱼ there is below this: its
+#: support is less than half full (a film, a jet, a splash, or the surface passing over it).
+THIN_GHOST = 0.5
+
+
 def build_pass(kernel_name: str):
     """A compiled pass: per fluid particle, the three parts [W/m] of its fluid–wall pairs' power
-    (module docstring) into out[0…2]."""
+    (module docstring) into out[0…2] from wall particles whose ghost is full (fill ≥ THIN_GHOST)
+    and into out[3…5] from those whose ghost is thin; ``fill`` [-]: each particle's ghost fill."""
     kf = loops.jit_formula(kernels.get(kernel_name).f)
 
     @nb.njit(inline="always")
     def visit(acc, j, dx, dz, r2, d):
-        a, b, c = acc
-        prm, kind, vxi, vzi, pri, rhoi, vx, vz, pr2, vol, rho = d
+        a, b, c, ta, tb, tc = acc
+        prm, kind, vxi, vzi, pri, rhoi, vx, vz, pr2, vol, rho, fill = d
         if kind[j] == FLUID:
             return acc
         fw = kf(math.sqrt(r2), prm.h)
         mj = vol[j] * rho[j]
         vi_gw = (vxi * dx + vzi * dz) * fw
         vj_gw = (vx[j] * dx + vz[j] * dz) * fw
-        return (a - mj * pr2[j] * vi_gw, b - pri * rhoi * vol[j] * vj_gw, c + pri * (rhoi * vol[j] - mj) * vi_gw)
+        da, db, dc = -mj * pr2[j] * vi_gw, -pri * rhoi * vol[j] * vj_gw, pri * (rhoi * vol[j] - mj) * vi_gw
+        if fill[j] < THIN_GHOST:
+            return (a, b, c, ta + da, tb + db, tc + dc)
+        return (a + da, b + db, c + dc, ta, tb, tc)
 
     walk = loops.neighbour_walk(visit, False)
 
     @nb.njit(parallel=True)
-    def wall_pass(prm, x, z, vx, vz, rho, kind, pr2, vol, cell_start, keys, ncx, out):
+    def wall_pass(prm, x, z, vx, vz, rho, kind, pr2, vol, fill, cell_start, keys, ncx, out):
         for i in nb.prange(x.size):
-            out[0, i] = out[1, i] = out[2, i] = 0.0
+            for k in range(6):
+                out[k, i] = 0.0
             if kind[i] != FLUID:
                 continue
             cx, cz = loops.cell_of(keys, i, ncx)
-            a, b, c = walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx, (0.0, 0.0, 0.0),
-                           (prm, kind, vx[i], vz[i], pr2[i], rho[i], vx, vz, pr2, vol, rho))
-            out[0, i] = prm.mass * a
-            out[1, i] = prm.mass * b
-            out[2, i] = prm.mass * c
+            acc = walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx,
+                       (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+                       (prm, kind, vx[i], vz[i], pr2[i], rho[i], vx, vz, pr2, vol, rho, fill))
+            for k in range(6):
+                out[k, i] = prm.mass * acc[k]
 
     return wall_pass
+
+
+def ghost_fill(model) -> np.ndarray:
+    """Fluid fraction Σ Vⱼ Wⱼ [-] over the fluid at each particle's ghost node (1 where a wall
+    particle's ghost lies inside the water; for fluid and interior particles, 1)."""
+    p, c, g = model.particles, model.cells, model.cells.grid
+    gx, gz = p.row("ghost_x"), p.row("ghost_z")
+    out = np.ones(p.n)
+    wall = (p.kind != FLUID) & ((gx != 0.0) | (gz != 0.0))
+    f = np.zeros(int(wall.sum()))
+    model.loops.fraction(model.params, p.x[wall] + gx[wall], p.z[wall] + gz[wall], p.x, p.z, p.kind, model.vol,
+                         c.cell_start, g.x0, g.z0, 1.0 / g.cell, g.ncx, g.ncz, f)
+    out[wall] = f
+    return out
 
 
 def main():
@@ -75,11 +100,13 @@ def main():
     p = model.particles
     total = model.power_terms()["pressure"]  # refreshes (sorts): every mask is taken after it
     c = model.cells
-    out = np.zeros((3, p.n))
-    build_pass(case.scheme.kernel)(model.params, p.x, p.z, p.vx, p.vz, p.rho, p.kind, model.pr2, model.vol,
+    out = np.zeros((6, p.n))
+    fill = ghost_fill(model) if case.scheme.boundary == "mdbc" else np.ones(p.n)
+    build_pass(case.scheme.kernel)(model.params, p.x, p.z, p.vx, p.vz, p.rho, p.kind, model.pr2, model.vol, fill,
                                    c.cell_start, model.keys_sorted, c.grid.ncx, out)
     fl = p.kind == FLUID
-    parts = out[:, fl]
+    by_fill = out[:, fl]
+    parts = by_fill[:3] + by_fill[3:]
     print(f"{a.run}: t = {t:.4g} s; the pressure term's power on the fluid {total:.4g} W/m, "
           f"its fluid–wall pairs' {parts.sum():.4g} W/m (the rest is the fluid's own pairs: round-off, "
           "or a board still moving)")
@@ -91,6 +118,9 @@ def main():
     for label, s in (("window", win), ("all fluid", np.ones_like(win))):
         print(f"| {label} | " + " | ".join(f"{parts[k][s].sum():.4g}" for k in range(3)) +
               f" | {parts[:, s].sum():.4g} |")
+    for label, k in (("window, wall particles with a full ghost", 0), (f"window, a thin ghost (fill < {THIN_GHOST})", 3)):
+        print(f"| {label} | " + " | ".join(f"{by_fill[k + m][win].sum():.4g}" for m in range(3)) +
+              f" | {by_fill[k:k + 3, win].sum():.4g} |")
     rows = run_state.rows_above_bed(x, p.z[fl], case.resolution.dx)
     print("| rows above the bed (window) | particles | " + " | ".join(names) + " |")
     print("|---:|---:|---:|---:|---:|")

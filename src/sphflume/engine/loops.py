@@ -173,6 +173,10 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
     # surface particle's (det M ≈ ¼) is trusted by the δ-term, not by the reconstruction
     # (the schema allows one of them at a time: their density gradients differ)
     use_grad = rmod.USES_GRADIENTS or dmod.USES_GRADIENTS
+    # the δ-term needs ∇ρ only: without the reconstruction the pass and the pair loop skip u's and
+    # w's gradients (two rows of ``grad``, not six: fewer sums and fewer loads per pair)
+    vel_grad = rmod.USES_GRADIENTS
+    n_grad = 6 if vel_grad else 2
     det_min = GRADIENT_DET_MIN if rmod.USES_GRADIENTS else getattr(dmod, "GRADIENT_DET_MIN", GRADIENT_DET_MIN)
     if hasattr(dmod, "gradient_difference"):  # the δ-term's own density difference (ρᵈⱼ − ρᵈᵢ)
         grad_difference = jit_formula(dmod.gradient_difference)
@@ -225,8 +229,10 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         dvz = vzi - vzj
         rhoj = rho[j]
         volj = vol[j]
-        if use_grad:
+        if vel_grad:
             gj = (grad[0, j], grad[1, j], grad[2, j], grad[3, j], grad[4, j], grad[5, j])
+        elif use_grad:
+            gj = (grad[0, j], grad[1, j], 0.0, 0.0, 0.0, 0.0)
         else:
             gj = gi
         # dm: j's share of (dmᵢ/dt)/Vᵢ where the particles exchange mass (riemann.vila: not through a
@@ -369,8 +375,10 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
                     ti = (txx[i], txz[i], tzz[i])
                 else:
                     ti = (0.0, 0.0, 0.0)
-                if use_grad:
+                if vel_grad:
                     gi = (grad[0, i], grad[1, i], grad[2, i], grad[3, i], grad[4, i], grad[5, i])
+                elif use_grad:
+                    gi = (grad[0, i], grad[1, i], 0.0, 0.0, 0.0, 0.0)
                 else:
                     gi = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
                 d = (prm, vx[i], vz[i], rho[i], pr2[i], cs[i], ti[0], ti[1], ti[2], vx, vz, rho, kind,
@@ -435,10 +443,12 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
             prm, rhoi, pr2i, vxi, vzi, vx, vz, rho, vol = d
             fw = kf(math.sqrt(r2), prm.h) * vol[j]
             drh = grad_difference(prm, rhoi, rho[j], pr2i, dz) * fw
-            du = (vx[j] - vxi) * fw
-            dw = (vz[j] - vzi) * fw
+            if vel_grad:
+                du = (vx[j] - vxi) * fw
+                dw = (vz[j] - vzi) * fw
+                ux, uz, wx, wz = ux + du * dx, uz + du * dz, wx + dw * dx, wz + dw * dz
             return (mxx - fw * dx * dx, mxz - fw * dx * dz, mzz - fw * dz * dz, rx + drh * dx, rz + drh * dz,
-                    ux + du * dx, uz + du * dz, wx + dw * dx, wz + dw * dz)
+                    ux, uz, wx, wz)
 
         grad_walk = neighbour_walk(grad_visit, True)
 
@@ -446,10 +456,11 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
         def gradient_pass(prm, x, z, vx, vz, rho, pr2, kind, vol, cell_start, keys, ncx, grad):
             """Corrected gradients (∂ρ/∂x, ∂ρ/∂z, ∂u/∂x, ∂u/∂z, ∂w/∂x, ∂w/∂z) of every fluid
             particle into grad[0…5] [kg/m⁴, 1/s] (of the dynamic density ρ − ρᴴ where the δ-term
-            asks for it: its ``gradient_difference``); zero for boundary particles and where
-            det M < ``GRADIENT_DET_MIN`` (the δ-term's own bound where it uses them)."""
+            asks for it: its ``gradient_difference``); only grad[0…1], ∇ρ, where no Riemann
+            reconstruction asks for the velocity's (``Loops.n_gradients``). Zero for boundary
+            particles and where det M < ``GRADIENT_DET_MIN`` (the δ-term's own bound where it uses them)."""
             for i in nb.prange(x.size):
-                for k in range(6):
+                for k in range(n_grad):
                     grad[k, i] = 0.0
                 if kind[i] != FLUID:
                     continue
@@ -463,8 +474,9 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
                     continue
                 inv = 1.0 / det
                 grad[0, i], grad[1, i] = sym_solve(mxx, mxz, mzz, inv, rx, rz)
-                grad[2, i], grad[3, i] = sym_solve(mxx, mxz, mzz, inv, ux, uz)
-                grad[4, i], grad[5, i] = sym_solve(mxx, mxz, mzz, inv, wx, wz)
+                if vel_grad:
+                    grad[2, i], grad[3, i] = sym_solve(mxx, mxz, mzz, inv, ux, uz)
+                    grad[4, i], grad[5, i] = sym_solve(mxx, mxz, mzz, inv, wx, wz)
 
     # ---- density filters (``physics.filters``): the moments of Shepard's and MLS's sums
     @nb.njit(inline="always", **OPTS)
@@ -681,6 +693,7 @@ def build(kernel_name: str, viscosity_name: str, diffusion_name: str, riemann_na
     loops.xsph_pass = xsph_pass
     loops.shift_pass = shift_pass
     loops.uses_gradients = use_grad
+    loops.n_gradients = n_grad if use_grad else 0   # rows of the gradient array the passes fill
     loops.exchanges_mass = exchanges_mass
     loops.mdbc_pass = mdbc_pass
     loops.interpolate_linear = interpolate_linear

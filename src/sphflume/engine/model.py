@@ -168,7 +168,7 @@ class Model:
         m = n if self.loops.uses_sps else 1
         self.tau = [np.zeros(m, dtype) for _ in range(3)]
         # corrected gradients of ρ, u, w (Riemann solver's reconstruction, Antuono's δ-term), recomputed every evaluation
-        self.grad = np.zeros((6, n if self.loops.uses_gradients else 1), dtype)
+        self.grad = np.zeros((max(self.loops.n_gradients, 1), n if self.loops.uses_gradients else 1), dtype)
         self.keys_sorted = np.empty(n, np.uint32)
         # particle shifting and the free surface: ∇C (x, z) and ∇·r of the last evaluation
         sch = self.case.scheme
