@@ -167,7 +167,7 @@ class Model:
         self._p = np.zeros(n, dtype)    # pressure [Pa], on demand
         m = n if self.loops.uses_sps else 1
         self.tau = [np.zeros(m, dtype) for _ in range(3)]
-        # corrected gradients of ρ, u, w (Riemann solver's reconstruction, Antuono's δ-term), recomputed every evaluation
+        # corrected gradients of ρ, u, w for the Riemann reconstruction, of ρ alone for Antuono's δ-term (Loops.n_gradients rows), recomputed every evaluation
         self.grad = np.zeros((max(self.loops.n_gradients, 1), n if self.loops.uses_gradients else 1), dtype)
         self.keys_sorted = np.empty(n, np.uint32)
         # particle shifting and the free surface: ∇C (x, z) and ∇·r of the last evaluation
