@@ -20,6 +20,8 @@ from sphflume.io.results import Run, RunFileError
 from sphflume.measure.energy import TERMS
 
 ENERGIES = ("kinetic", "potential", "internal", "total")
+#: the columns whose change the budget reports, in the table's order
+COLUMNS = ENERGIES + tuple(f"w_{k}" for k in TERMS) + ("unaccounted",)
 
 
 def budget(run: str, t0: float, t1: float | None) -> dict:
@@ -32,7 +34,7 @@ def budget(run: str, t0: float, t1: float | None) -> dict:
     i0 = int(np.argmin(np.abs(t - t0)))
     i1 = len(t) - 1 if t1 is None else int(np.argmin(np.abs(t - t1)))
     out = {"t0": float(t[i0]), "t1": float(t[i1])}
-    for k in ENERGIES + tuple(f"w_{k}" for k in TERMS) + ("unaccounted",):
+    for k in COLUMNS:
         out[k] = float(s[k][i1] - s[k][i0])
     return out
 
@@ -50,11 +52,10 @@ def main() -> int:
         except RunFileError as e:
             print(f"error: {e}", file=sys.stderr)
             return 2
-    keys = ENERGIES + tuple(f"w_{k}" for k in TERMS) + ("unaccounted",)
-    print("| run | from–to [s] | " + " | ".join(f"Δ{k}" if k in ENERGIES else k for k in keys) + " |")
-    print("|---|---|" + "---:|" * len(keys))
+    print("| run | from–to [s] | " + " | ".join(f"Δ{k}" if k in ENERGIES else k for k in COLUMNS) + " |")
+    print("|---|---|" + "---:|" * len(COLUMNS))
     for run, b in rows:
-        print(f"| {run} | {b['t0']:.2f}–{b['t1']:.2f} | " + " | ".join(f"{b[k]:+.3f}" for k in keys) + " |")
+        print(f"| {run} | {b['t0']:.2f}–{b['t1']:.2f} | " + " | ".join(f"{b[k]:+.3f}" for k in COLUMNS) + " |")
     return 0
 
 
