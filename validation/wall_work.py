@@ -21,6 +21,15 @@ vanish pair by pair; mDBC's wall is a fixed lattice whose pressure is the fluid'
 parts over the window x0…x1 [m] and over the fluid, and by rows above the bed in the window, and
 checks their sum against ``Model.power_terms``. With mDBC each part is also split by the wall
 particle's ghost: full (its support at least half in the water) or thin (a film, a jet, a splash).
+
+On a run with mDBC's ``wall_state = "pairwise"`` each wall particle j shows fluid particle i its
+own image (``physics.mdbc``: velocity vᵢ′ mirrored, pressure pᵢ + ρᵢ g (zᵢ − zⱼ), ρⱼ = ρᵢ,
+mⱼ = mᵢ), so the third part vanishes and the first splits in two: the parts printed are then
+
+    −mᵢmⱼ Pᵢ (vᵢ + vᵢ′)·∇W         the image's own pressure (zero pair by pair for motion normal to
+                                    the wall; along it, the lattice's share: a staircase's steps)
+    −mᵢmⱼ (Pᵢ′ − Pᵢ) vᵢ·∇W         gravity's term, Pᵢ′ = max(Pᵢ + g(zᵢ − zⱼ)/ρᵢ, 0): no potential force
+    0                              (ρᵢ = ρⱼ)
 """
 import math
 
@@ -29,8 +38,8 @@ import numpy as np
 
 import run_state
 from sphflume.engine import loops
-from sphflume.engine.particles import FLUID
-from sphflume.physics import kernels
+from sphflume.engine.particles import FIXED, FLUID
+from sphflume.physics import kernels, mdbc
 
 
 #: A wall particle's ghost is "thin" where the fluid fraction Σ Vⱼ Wⱼ there is below this: its
@@ -38,23 +47,39 @@ from sphflume.physics import kernels
 THIN_GHOST = 0.5
 
 
-def build_pass(kernel_name: str):
+#: The three parts' names (module docstring), for each wall state.
+PARTS = {False: ("wall pressure × fluid velocity", "wall velocity in continuity", "ρᵢ ≠ ρⱼ"),
+         True: ("image pressure pᵢ (momentum and continuity)", "gravity's term ρg dz", "ρᵢ ≠ ρⱼ (none)")}
+
+
+def build_pass(kernel_name: str, pairwise: bool = False, slip: int = mdbc.FREE_SLIP):
     """A compiled pass: per fluid particle, the three parts [W/m] of its fluid–wall pairs' power
     (module docstring) into out[0…2] from wall particles whose ghost is full (fill ≥ THIN_GHOST)
-    and into out[3…5] from those whose ghost is thin; ``fill`` [-]: each particle's ghost fill."""
+    and into out[3…5] from those whose ghost is thin; ``fill`` [-]: each particle's ghost fill.
+    With ``pairwise`` the parts of a pairwise wall state (slip mode ``slip``), from the ghost
+    offsets (gox, goz) [m] that give each wall particle's normal."""
     kf = loops.jit_formula(kernels.get(kernel_name).f)
+    image_velocity = loops.jit_formula(mdbc.image_velocity)
+    image_pr2 = loops.jit_formula(mdbc.image_pr2)
 
     @nb.njit(inline="always")
     def visit(acc, j, dx, dz, r2, d):
         a, b, c, ta, tb, tc = acc
-        prm, kind, vxi, vzi, pri, rhoi, vx, vz, pr2, vol, rho, fill = d
+        prm, kind, vxi, vzi, pri, rhoi, vx, vz, pr2, vol, rho, fill, gox, goz = d
         if kind[j] == FLUID:
             return acc
         fw = kf(math.sqrt(r2), prm.h)
-        mj = vol[j] * rho[j]
         vi_gw = (vxi * dx + vzi * dz) * fw
-        vj_gw = (vx[j] * dx + vz[j] * dz) * fw
-        da, db, dc = -mj * pr2[j] * vi_gw, -pri * rhoi * vol[j] * vj_gw, pri * (rhoi * vol[j] - mj) * vi_gw
+        if pairwise and kind[j] == FIXED and (gox[j] != 0.0 or goz[j] != 0.0):  # as engine.loops
+            ix, iz = image_velocity(slip, vxi, vzi, gox[j], goz[j])
+            m = prm.mass  # the image's mass: Vⱼρⱼ = (m/ρᵢ)ρᵢ
+            da = -m * pri * (vi_gw + (ix * dx + iz * dz) * fw)
+            db = -m * (image_pr2(pri, rhoi, prm.g, dz) - pri) * vi_gw
+            dc = 0.0
+        else:
+            mj = vol[j] * rho[j]
+            vj_gw = (vx[j] * dx + vz[j] * dz) * fw
+            da, db, dc = -mj * pr2[j] * vi_gw, -pri * rhoi * vol[j] * vj_gw, pri * (rhoi * vol[j] - mj) * vi_gw
         if fill[j] < THIN_GHOST:
             return (a, b, c, ta + da, tb + db, tc + dc)
         return (a + da, b + db, c + dc, ta, tb, tc)
@@ -62,7 +87,7 @@ def build_pass(kernel_name: str):
     walk = loops.neighbour_walk(visit, False)
 
     @nb.njit(parallel=True)
-    def wall_pass(prm, x, z, vx, vz, rho, kind, pr2, vol, fill, cell_start, keys, ncx, out):
+    def wall_pass(prm, x, z, vx, vz, rho, kind, pr2, vol, fill, gox, goz, cell_start, keys, ncx, out):
         for i in nb.prange(x.size):
             for k in range(6):
                 out[k, i] = 0.0
@@ -71,7 +96,7 @@ def build_pass(kernel_name: str):
             cx, cz = loops.cell_of(keys, i, ncx)
             acc = walk(x[i], z[i], cx, cz, i, prm.r2max, x, z, kind, cell_start, ncx,
                        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-                       (prm, kind, vx[i], vz[i], pr2[i], rho[i], vx, vz, pr2, vol, rho, fill))
+                       (prm, kind, vx[i], vz[i], pr2[i], rho[i], vx, vz, pr2, vol, rho, fill, gox, goz))
             for k in range(6):
                 out[k, i] = prm.mass * acc[k]
 
@@ -101,16 +126,21 @@ def main():
     total = model.power_terms()["pressure"]  # refreshes (sorts): every mask is taken after it
     c = model.cells
     out = np.zeros((6, p.n))
-    fill = ghost_fill(model) if case.scheme.boundary == "mdbc" else np.ones(p.n)
-    build_pass(case.scheme.kernel)(model.params, p.x, p.z, p.vx, p.vz, p.rho, p.kind, model.pr2, model.vol, fill,
-                                   c.cell_start, model.keys_sorted, c.grid.ncx, out)
+    mdbc_run = case.scheme.boundary == "mdbc"
+    fill = ghost_fill(model) if mdbc_run else np.ones(p.n)
+    pairwise = mdbc_run and mdbc.WALL_STATES[case.scheme.wall_state] == mdbc.PAIRWISE
+    slip = mdbc.SLIP_MODES[case.scheme.wall_velocity] if mdbc_run else mdbc.FREE_SLIP
+    gox, goz = (p.row("ghost_x"), p.row("ghost_z")) if mdbc_run else (np.zeros(p.n), np.zeros(p.n))
+    build_pass(case.scheme.kernel, pairwise, slip)(model.params, p.x, p.z, p.vx, p.vz, p.rho, p.kind, model.pr2,
+                                                   model.vol, fill, gox, goz, c.cell_start, model.keys_sorted,
+                                                   c.grid.ncx, out)
     fl = p.kind == FLUID
     by_fill = out[:, fl]
     parts = by_fill[:3] + by_fill[3:]
     print(f"{a.run}: t = {t:.4g} s; the pressure term's power on the fluid {total:.4g} W/m, "
           f"its fluid–wall pairs' {parts.sum():.4g} W/m (the rest is the fluid's own pairs: round-off, "
           "or a board still moving)")
-    names = ("wall pressure × fluid velocity", "wall velocity in continuity", "ρᵢ ≠ ρⱼ")
+    names = PARTS[pairwise]
     print("| over | " + " | ".join(names) + " | sum [W/m] |")
     print("|---|---:|---:|---:|---:|")
     x = p.x[fl]

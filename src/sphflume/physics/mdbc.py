@@ -63,7 +63,10 @@ def wall_velocity(mode, su, sw, a00, ox, oz):
 #: energy at an impact (validation/RESULTS.md, the twenty-first session). Measured on the Hsiao &
 #: Lin preview (free slip, h = 2.5dx) PAIRWISE feeds more, not less (+14.2 against +1.08 J/m from
 #: 2.4 to 7.5 s): the cancellation holds pair by pair only without gravity's term ρg dz and for
-#: motion normal to the wall (tests/test_wall_state.py); validation/RESULTS.md, twenty-second session.
+#: motion normal to the wall (tests/test_wall_state.py). The twenty-third session located the gain:
+#: on the beach, whose lattice staircase the image pressure's term works on (gone where the beach's
+#: layers are laid along the slope), and gravity's term, no potential force on a face the water
+#: climbs (validation/RESULTS.md, "Where the walls feed the water").
 GHOST, PAIRWISE = 0, 1
 WALL_STATES = {"ghost": GHOST, "pairwise": PAIRWISE}
 

@@ -220,7 +220,9 @@ class Scheme(_Strict):
         "pair is half of the pair of the particle with its mirror image (Colagrossi & Landrini 2003's mirror "
         "particles at the wall particles) and its pressure work cancels as a mirror pair's does "
         "(physics.mdbc.PAIRWISE). The ghost state is still made for the probes, the friction and the output. "
-        "Measured on the Hsiao & Lin preview it feeds the water more energy than 'ghost' does "
+        "Measured on the Hsiao & Lin preview it feeds the water more energy than 'ghost' does, for two "
+        "measured reasons: the staircase the lattice makes of a slope (the image pressure's term works on its "
+        "ripple) and gravity's term, which is no potential force where water climbs a face "
         "(validation/RESULTS.md): a study option, not a recommended one")
     wall_friction: Literal["none", "log_law", "laminar"] = Field(
         "none", description="mDBC free-slip walls: 'log_law' brakes the water within two spacings of a fixed "
