@@ -29,7 +29,7 @@ mⱼ = mᵢ), so the third part vanishes and the first splits in two: the parts 
     −mᵢmⱼ Pᵢ (vᵢ + vᵢ′)·∇W         the image's own pressure (zero pair by pair for motion normal to
                                     the wall; along it, the lattice's share: a staircase's steps)
     −mᵢmⱼ (Pᵢ′ − Pᵢ) vᵢ·∇W         gravity's term, Pᵢ′ = max(Pᵢ + g(zᵢ − zⱼ)/ρᵢ, 0): no potential force
-    0                              (ρᵢ = ρⱼ)
+    0                              (ρᵢ = ρⱼ; a board, not a fixed wall, keeps the ghost-state parts)
 """
 import math
 
@@ -49,7 +49,7 @@ THIN_GHOST = 0.5
 
 #: The three parts' names (module docstring), for each wall state.
 PARTS = {False: ("wall pressure × fluid velocity", "wall velocity in continuity", "ρᵢ ≠ ρⱼ"),
-         True: ("image pressure pᵢ (momentum and continuity)", "gravity's term ρg dz", "ρᵢ ≠ ρⱼ (none)")}
+         True: ("image pressure pᵢ (momentum and continuity)", "gravity's term ρg dz", "ρᵢ ≠ ρⱼ (the boards only)")}
 
 
 def build_pass(kernel_name: str, pairwise: bool = False, slip: int = mdbc.FREE_SLIP):
@@ -126,11 +126,9 @@ def main():
     total = model.power_terms()["pressure"]  # refreshes (sorts): every mask is taken after it
     c = model.cells
     out = np.zeros((6, p.n))
-    mdbc_run = case.scheme.boundary == "mdbc"
-    fill = ghost_fill(model) if mdbc_run else np.ones(p.n)
-    pairwise = mdbc_run and mdbc.WALL_STATES[case.scheme.wall_state] == mdbc.PAIRWISE
-    slip = mdbc.SLIP_MODES[case.scheme.wall_velocity] if mdbc_run else mdbc.FREE_SLIP
-    gox, goz = (p.row("ghost_x"), p.row("ghost_z")) if mdbc_run else (np.zeros(p.n), np.zeros(p.n))
+    fill = ghost_fill(model) if case.scheme.boundary == "mdbc" else np.ones(p.n)
+    pairwise, slip = model.boundary.pair_image  # as the run's own pair loop was built
+    gox, goz = model.pair_ghosts()
     build_pass(case.scheme.kernel, pairwise, slip)(model.params, p.x, p.z, p.vx, p.vz, p.rho, p.kind, model.pr2,
                                                    model.vol, fill, gox, goz, c.cell_start, model.keys_sorted,
                                                    c.grid.ncx, out)
