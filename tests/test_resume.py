@@ -218,3 +218,28 @@ def test_a_signal_swallowed_by_a_compiler_callback_still_stops_the_run(capfd):
             stop.raise_missed()
     assert err.value.signum == signal.SIGTERM
     assert "Traceback" not in capfd.readouterr().err
+
+
+def test_a_checkpoint_that_does_not_fit_the_build_is_refused_in_one_line(tmp_path, capsys):
+    # a checkpoint written before the case's build changed (2026-12-24: unreachable boundary
+    # bands no longer built) used to pass the case check and fail inside the run, a traceback
+    # that also marked the run 'failed'. Here the checkpoint loses one particle, as an older build's
+    # count differs from today's.
+    case = sphflume.load_case(CASE, {"time.end": 0.2})
+    sphflume.Simulation(case, out_dir=tmp_path / "run", progress=False).run(max_steps=40)
+    path = tmp_path / "run" / "checkpoint.npz"
+    with np.load(path) as z:
+        arrays = {k: z[k] for k in z.files}
+    n = arrays["kind"].size
+    for k, v in arrays.items():
+        if k != "__meta__" and v.shape[-1:] == (n,):
+            arrays[k] = v[..., :-1]
+    with open(path, "wb") as fh:
+        np.savez(fh, **arrays)
+    before = (tmp_path / "run" / "run.json").read_text()
+    assert main(["resume", str(tmp_path / "run")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: ") and "\n" not in err
+    assert "checkpoint.npz" in err and "checkpoint array 'f'" in err
+    assert f"builds it has {n:,} particles, the checkpoint {n - 1:,}" in err
+    assert (tmp_path / "run" / "run.json").read_text() == before  # the run's record is left as it was

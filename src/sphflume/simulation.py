@@ -152,6 +152,12 @@ class _StopRequests:
         return False
 
 
+def _particle_count(arrays: dict[str, np.ndarray]) -> str:
+    """How many particles a checkpoint's arrays hold, in words."""
+    kind = arrays.get("kind")
+    return f"{kind.size:,}" if kind is not None else "an unknown number"
+
+
 def _interrupted(signum: int, t: float | None) -> tuple[str, str, dict]:
     """(status, diagnosis, details) of a run stopped by a signal at time ``t`` [s] (None: while
     setting up)."""
@@ -231,6 +237,14 @@ class Simulation:
             threads = min(meta["threads"], numba.config.NUMBA_NUM_THREADS)
         sim = cls(case, out_dir=folder, end_time=end, threads=threads, write_vtk=meta["write_vtk"],
                   progress=progress, measurements=meta["with_measurements"], force=True)
+        why = sim.model.misfit(arrays)
+        if why is not None:
+            # the case's file is the checkpoint's own, so what differs is how it is built: a
+            # checkpoint written before a change to the build (since 2026-12-24 the boundary
+            # particles no water can reach are not built) belongs to the sphflume that wrote it
+            raise CheckpointError(folder / "checkpoint.npz", f"{why}: the case as this sphflume builds it has "
+                                  f"{sim.particles.n:,} particles, the checkpoint {_particle_count(arrays)}; it was "
+                                  "written by a version that built this case otherwise: resume it with that version")
         sim._resume = (arrays, meta)
         return sim
 

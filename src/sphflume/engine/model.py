@@ -527,16 +527,24 @@ class Model:
                              "since_sample": self.watch.since_sample}}
         return {k: v.copy() for k, v in self._arrays().items()}, scalars
 
-    def restore(self, arrays: dict[str, np.ndarray], scalars: dict) -> None:
-        """Put back a state from ``state()`` of a model of the same case; a ValueError if the
-        arrays do not fit this model (another case, resolution or scheme)."""
+    def misfit(self, arrays: dict[str, np.ndarray]) -> str | None:
+        """Why the arrays of a ``state()`` do not fit this model (the first array that is
+        missing or of another shape or type), or None if they do."""
         for name, mine in self._arrays().items():
             theirs = arrays.get(name)
             if theirs is None or theirs.shape != mine.shape or theirs.dtype != mine.dtype:
                 got = "missing" if theirs is None else f"{theirs.dtype}{list(theirs.shape)}"
-                raise ValueError(f"checkpoint array '{name}' is {got}, this model has "
-                                 f"{mine.dtype}{list(mine.shape)}: not a checkpoint of this case")
-            np.copyto(mine, theirs)
+                return f"checkpoint array '{name}' is {got}, this model has {mine.dtype}{list(mine.shape)}"
+        return None
+
+    def restore(self, arrays: dict[str, np.ndarray], scalars: dict) -> None:
+        """Put back a state from ``state()`` of a model of the same case; a ValueError if the
+        arrays do not fit this model (another case, resolution or scheme)."""
+        why = self.misfit(arrays)
+        if why is not None:
+            raise ValueError(f"{why}: not a checkpoint of this case")
+        for name, mine in self._arrays().items():
+            np.copyto(mine, arrays[name])
         r = self.rates
         r.a2max, r.dt_cv = scalars["a2max"], scalars["dt_cv"]
         self.evaluations, self.sorts, self.refreshes = scalars["evaluations"], scalars["sorts"], scalars["refreshes"]
