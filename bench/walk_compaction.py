@@ -2,15 +2,14 @@
 
 A lattice of 80,000 particles (dx 0.005, h = 2dx, cells of 2h, sorted by cell), jittered by
 ±a·dx, each particle given a random velocity of ±0.3 m/s; one small visit (Wendland C2 weight
-and gradient with Monaghan's Π) per neighbour. Three walks:
+and gradient with Monaghan's Π) per neighbour. Two walks:
 
 - ``branchy``: test r² < r²max and visit in one loop (as ``engine.loops.neighbour_walk``);
 - ``compact``: per grid row, write every candidate's index into the thread's scratch row and
-  advance the count by the test's outcome (no branch), then visit the list;
-- ``compact1``: the same, one list over all three rows.
+  advance the count by the test's outcome (no branch), then visit the list.
 
 Prints the median of 9 calls [ms] and the sum of the results (equal to round-off) for each.
-Measured (bench/RESULTS.md, 2026-12-24): here the compacted walks are 14–45 % faster. In the
+Measured (bench/RESULTS.md, 2026-12-24): here the compacted walk is 18–45 % faster. In the
 real pair loop of Hsiao & Lin at the thesis' spacing, the same compaction was about 33 % slower.
 
     python bench/walk_compaction.py
@@ -97,35 +96,11 @@ def compact(x, z, vx, vz, keys, starts, ncx, h, r2max, out):
         out[i] = acc[0] + acc[1] + acc[2]
 
 
-@nb.njit(parallel=True, **OPTS)
-def compact1(x, z, vx, vz, keys, starts, ncx, h, r2max, out):
-    buf = np.empty((nb.config.NUMBA_NUM_THREADS, 512), np.int64)
-    for i in nb.prange(x.size):
-        t = nb.get_thread_id()
-        cz = keys[i] // ncx
-        cx = keys[i] - cz * ncx
-        acc = (0.0, 0.0, 0.0)
-        n = 0
-        for rz in range(-1, 2):
-            row = (cz + rz) * ncx + cx
-            for j in range(starts[row - 1], starts[row + 2]):
-                ddx = x[i] - x[j]
-                ddz = z[i] - z[j]
-                buf[t, n] = j
-                n += (ddx * ddx + ddz * ddz < r2max) & (j != i)
-        for k in range(n):
-            j = buf[t, k]
-            ddx = x[i] - x[j]
-            ddz = z[i] - z[j]
-            acc = visit(acc, j, ddx, ddz, ddx * ddx + ddz * ddz, vx[i], vz[i], vx, vz, h)
-        out[i] = acc[0] + acc[1] + acc[2]
-
-
 for jitter in (0.0, 0.2):
     args = lattice(jitter)
     out = np.zeros(args[0].size)
     row = {}
-    for walk in (branchy, compact, compact1):
+    for walk in (branchy, compact):
         walk(*args, H, SUPPORT * SUPPORT, out)
         times = []
         for _ in range(9):
