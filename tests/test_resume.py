@@ -220,6 +220,37 @@ def test_a_signal_swallowed_by_a_compiler_callback_still_stops_the_run(capfd):
     assert "Traceback" not in capfd.readouterr().err
 
 
+_HALF_BUILT = """
+import gc, signal
+from llvmlite.binding import ffi
+from sphflume.simulation import Interrupted, _StopRequests
+
+class Cut(ffi.ObjectRef):
+    def __init__(self):
+        signal.raise_signal(signal.SIGTERM)  # the handler raises here, before the pointer is set
+        super().__init__(None)
+
+kept = []
+with _StopRequests():
+    try:
+        Cut()
+    except Interrupted as err:
+        kept.append(err)  # its traceback keeps the half-built object alive past setting up
+kept.clear()
+gc.collect()
+print("collected")
+"""
+
+
+def test_a_signal_that_cuts_an_llvmlite_object_in_half_prints_no_traceback():
+    # CI, 2026-12-24: SIGTERM while compiling landed in llvmlite's PassBuilder.__init__; the
+    # half-built object's finalizer failed later ("Exception ignored in ObjectRef.__del__ ...
+    # AttributeError: _as_parameter_"), a traceback on stderr of a run that stopped cleanly
+    proc = subprocess.run([sys.executable, "-c", _HALF_BUILT], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0 and "collected" in proc.stdout, proc.stderr
+    assert "Traceback" not in proc.stderr, proc.stderr
+
+
 def test_a_checkpoint_that_does_not_fit_the_build_is_refused_in_one_line(tmp_path, capsys):
     # a checkpoint written before the case's build changed (2026-12-24: unreachable boundary
     # bands no longer built) used to pass the case check and fail inside the run, a traceback

@@ -9,6 +9,7 @@ one model refresh.
 """
 from __future__ import annotations
 
+import gc
 import math
 import os
 import platform
@@ -148,8 +149,29 @@ class _StopRequests:
     def __exit__(self, *exc):
         for sig, old in self._old.items():
             signal.signal(sig, old)
-        sys.unraisablehook = self._old_hook
+        if self.received is not None:
+            # a signal raised inside the compiler can leave an llvmlite object half built (its
+            # __init__ cut before it holds a pointer); its finalizer then fails when collected,
+            # here or at exit. Collect what is garbage now, and keep those finalizers quiet after
+            gc.collect()
+            quiet = getattr(self._old_hook, "quiet_llvmlite", False)  # once per process is enough
+            sys.unraisablehook = self._old_hook if quiet else _quiet_llvmlite_finalizers(self._old_hook)
+        else:
+            sys.unraisablehook = self._old_hook
         return False
+
+
+def _quiet_llvmlite_finalizers(old_hook):
+    """An unraisable-exception hook that drops the errors of llvmlite's finalizers (left half
+    built by a signal during compiling, a consequence of the signal and not a fault) and passes
+    every other one to ``old_hook``."""
+
+    def hook(info, _old=old_hook):
+        if not str(getattr(info.object, "__module__", "")).startswith("llvmlite"):
+            _old(info)
+
+    hook.quiet_llvmlite = True
+    return hook
 
 
 def _particle_count(arrays: dict[str, np.ndarray]) -> str:
