@@ -255,3 +255,21 @@ def test_ramsden_bore_is_read_where_the_gauge_is_dry_at_rest(tmp_path):
     by = {r.quantity: r.sphflume for r in rows}
     assert by["bore height H 0.4 m from the wall"] == pytest.approx(0.049, abs=1e-6)
     assert by["bore celerity c_w (x = 21.5 → 23.37 m)"] == pytest.approx(1.26, rel=0.015)
+
+
+def test_the_wall_force_is_read_without_the_first_contacts_water_hammer():
+    # Ramsden's transducers could not record the impulse of the bore's first contact (thesis
+    # §6.1.1); the model's is one 0.01 s sample wide. A synthetic record: the bore's force, a hump
+    # of 4.5 N 0.15 s wide, and an 8 N one-sample spike where it first touches 0.2 s before its
+    # peak. The 30 ms mean reads the hump: within 1 % (the hump's curvature over ±0.01 s takes
+    # 0.3 % off it); one sample's window reads the spike itself.
+    from sphflume.experiments.common import running_mean_peak
+    from sphflume.experiments.ramsden1993 import TRANSDUCER_WINDOW
+    t = np.round(np.arange(13.0, 15.0, 0.01), 2)
+    contact, top = 13.50, 13.70
+    F = np.where(t >= contact, 4.5 * np.exp(-((t - top) / 0.15) ** 2), 0.0)
+    F[np.flatnonzero(t == contact)[0]] = 8.0
+    t_m, F_m = running_mean_peak(t, F, TRANSDUCER_WINDOW)
+    assert F_m == pytest.approx(4.5, rel=0.01)
+    assert t_m == pytest.approx(top, abs=0.011)
+    assert running_mean_peak(t, F, 0.01) == (contact, 8.0)

@@ -95,6 +95,20 @@ def lowest_sampled_peak(t: np.ndarray, v: np.ndarray, step: float, phases: int =
                             for k in range(phases)]))
 
 
+def running_mean_peak(t: np.ndarray, v: np.ndarray, window: float) -> tuple[float, float]:
+    """(time [s], value) of the largest mean of the record (t [s], v) over ``window`` [s] (a
+    whole number of its samples, at least one; NaN samples count 0): the peak an instrument that
+    cannot follow anything shorter than ``window`` shows of it. The time is the window's middle."""
+    t = np.asarray(t, float)
+    v = np.nan_to_num(np.asarray(v, float))
+    if t.size < 2:
+        return (float(t[0]), float(v[0])) if t.size else (float("nan"), float("nan"))
+    n = min(t.size, max(1, int(round(window / float(np.median(np.diff(t)))))))
+    m = np.convolve(v, np.ones(n) / n, mode="valid")
+    i = int(np.argmax(m))
+    return float(0.5 * (t[i] + t[i + n - 1])), float(m[i])
+
+
 def face_probe_force(case: Case, k: int, series) -> tuple[np.ndarray, np.ndarray]:
     """The force of the water on a face from the pressures of its probes ``case.face_probes[k]``
     (a pressure.csv series): each probe's pressure over its share of the face — from the face's

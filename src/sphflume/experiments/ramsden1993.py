@@ -11,7 +11,7 @@ import numpy as np
 from sphflume.io.report import Figure, Row, plot_series
 from sphflume.io.results import Run, peak
 from sphflume.experiments.common import (air_test, bed_z, case_of, density_rows, draw_records, fluid_frames,
-                                         run_line, snapshot_figures, still_water_level)
+                                         run_line, running_mean_peak, snapshot_figures, still_water_level)
 from sphflume.measure.breaking import Onset, Vertical, onset, vertical_onset
 from sphflume.physics.analytic import solitary_breaking_index
 
@@ -22,6 +22,13 @@ NEEDS = ("gauges", "forces")
 TABLE_4_1 = {"H0/h0": 0.288, "H_b": 0.203, "H_b/h_b": 1.21, "x_b": 15.6, "H": 0.049, "c_w": 1.26}
 THESIS = {"H0/h0": 0.290, "x_b": 15.0, "H_b/h_b": 1.2, "F": 4.6}  # §6.1.1, high resolution
 F_MEASURED = 4.5  # N on the instrumented section
+#: The window [s] of the force reading compared with Ramsden's 4.5 N. His transducers could not
+#: record the first contact's impulse (its rise time was about 11 % of the wall's natural period:
+#: thesis §6.1.1), and the model's is a weakly compressible water hammer one 0.01 s sample wide
+#: that scales with the artificial c0. 30 ms is the shortest mean that takes it out (thesis
+#: spacing: 20 ms reads 4.26 N, 30 / 50 / 100 ms 3.40 / 3.30 / 3.19 N) and it leaves the bore's own
+#: rise (preview: 1.25 N raw, 1.21 N over 30 ms); validation/RESULTS.md, "Ramsden's wall force".
+TRANSDUCER_WINDOW = 0.03
 
 
 def _gauges(run: Run):
@@ -172,14 +179,20 @@ def compare(run: Run, figdir: Path):
     f = run.series("forces")
     t_F, F = peak(f.t, f["section_Fx"])
     _, Fs = peak(f.t, f["section_sampling_Fx"])
+    _, Fm = running_mean_peak(f.t, f["section_Fx"], TRANSDUCER_WINDOW)
+    _, Fms = running_mean_peak(f.t, f["section_sampling_Fx"], TRANSDUCER_WINDOW)
     B_SECTION = next(p.width for p in case.forces if p.name == "section")  # the instrumented width [m]
     h_w = h0 - float(bed(WALL - 1e-6))  # still water at the wall's foot (5 mm in the case file)
     F22 = 0.5 * 9810 * B_SECTION * (2 * TABLE_4_1["H"] + h_w) ** 2
-    rows += [Row("peak force on the 4.95 cm section (boundary particles)", "N", F_MEASURED, THESIS["F"], F, "±15 %",
-                 reference=F_MEASURED, tolerance=0.15),
-             Row("peak force on the section (sampling volumes)", "N", F_MEASURED, THESIS["F"], Fs, "±15 %",
-                 reference=F_MEASURED, tolerance=0.15),
-             Row("Ramsden eq 2-2 ½γb(2H + h_w)², H = 4.9 cm (theory)", "N", f"{F22:.3g}", None, F, "",
+    win = f"{TRANSDUCER_WINDOW * 1000:.0f} ms"
+    rows += [Row(f"peak force on the 4.95 cm section, {win} mean (boundary particles)", "N", F_MEASURED, THESIS["F"],
+                 Fm, "±15 %", reference=F_MEASURED, tolerance=0.15),
+             Row(f"peak force on the section, {win} mean (sampling volumes)", "N", F_MEASURED, THESIS["F"], Fms,
+                 "±15 %", reference=F_MEASURED, tolerance=0.15),
+             Row("raw peak, one sample (boundary particles; with the first contact's water hammer)", "N", F_MEASURED,
+                 THESIS["F"], F, "", reference=F_MEASURED),
+             Row("raw peak, one sample (sampling volumes)", "N", F_MEASURED, THESIS["F"], Fs, "", reference=F_MEASURED),
+             Row("Ramsden eq 2-2 ½γb(2H + h_w)², H = 4.9 cm (theory)", "N", f"{F22:.3g}", None, Fm, "",
                  reference=F22)]
     # runup: the highest fluid particle within 3 spacings of the wall, over the frames, above
     # the still-water level (a sheet on the wall is too thin for a fluid-fraction gauge)
@@ -217,7 +230,12 @@ def compare(run: Run, figdir: Path):
              "coarse for a jet) it stands in for x_b. H_b: the crest over the still water at the gauge nearest x_b; h_b the still-water "
              "depth at x_b (bed of the case file).",
              "Bore: first arrival where the depth rises 1 cm above its still value; height = the highest "
-             "depth in the following 0.3 s."]
+             "depth in the following 0.3 s.",
+             f"Force: the judged reading is the peak of the force's {TRANSDUCER_WINDOW * 1000:.0f} ms running mean. "
+             "Ramsden's transducers could not record the first contact's impulse (thesis §6.1.1: its rise time was "
+             "about 11 % of the wall's natural period), so his 4.5 N is the force after it; the model's impulse is "
+             "a weakly compressible water hammer about one 0.01 s sample wide, which scales with the artificial "
+             "sound speed. The raw one-sample peaks are given beside it."]
     notes.append("x_v: where the front's upper half (40–90 % of its height over the water ahead) first stands at 90° "
                  "(measure.breaking.front_angle: the least-squares lean of the water ahead of the crest, two frames in a "
                  "row at or above 90°), the crest's position interpolated between the frames either side. "
