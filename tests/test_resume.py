@@ -232,11 +232,14 @@ class Cut(ffi.ObjectRef):
 
 kept = []
 with _StopRequests():
-    try:
-        Cut()
-    except Interrupted as err:
-        kept.append(err)  # its traceback keeps the half-built object alive past setting up
-kept.clear()
+    for k in range(2):
+        try:
+            Cut()
+        except Interrupted as err:
+            kept.append(err)  # its traceback keeps the half-built object alive
+    kept.pop(0)  # one is collected while setting up ends,
+    gc.collect()
+kept.clear()  # the other after it
 gc.collect()
 print("collected")
 """

@@ -134,9 +134,11 @@ class _StopRequests:
             raise Interrupted(self.received)
 
     def _unraisable(self, info):
-        # an Interrupted swallowed by a callback: raise_missed re-raises it; no traceback printed
-        if not isinstance(info.exc_value, Interrupted):
-            self._old_hook(info)
+        # an Interrupted swallowed by a callback: raise_missed re-raises it; no traceback printed.
+        # Once a signal was raised at once, an llvmlite finalizer's error is its consequence too
+        if isinstance(info.exc_value, Interrupted) or (self.received is not None and _from_llvmlite(info)):
+            return
+        self._old_hook(info)
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():  # handlers live in the main thread
@@ -161,13 +163,18 @@ class _StopRequests:
         return False
 
 
+def _from_llvmlite(info) -> bool:
+    """Whether an unraisable exception was raised in llvmlite's code (its objects' finalizers)."""
+    return str(getattr(info.object, "__module__", "")).startswith("llvmlite")
+
+
 def _quiet_llvmlite_finalizers(old_hook):
     """An unraisable-exception hook that drops the errors of llvmlite's finalizers (left half
     built by a signal during compiling, a consequence of the signal and not a fault) and passes
     every other one to ``old_hook``."""
 
-    def hook(info, _old=old_hook):
-        if not str(getattr(info.object, "__module__", "")).startswith("llvmlite"):
+    def hook(info, _old=old_hook, _from_llvmlite=_from_llvmlite):
+        if not _from_llvmlite(info):
             _old(info)
 
     hook.quiet_llvmlite = True
