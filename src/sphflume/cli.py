@@ -158,7 +158,7 @@ def main(argv=None) -> int:
     from sphflume.io.checkpoint import CheckpointError
     from sphflume.io.folder import RunFolderError
     from sphflume.io.results import RunFileError
-    from sphflume.simulation import Interrupted
+    from sphflume.simulation import Interrupted, quiet_llvmlite_finalizers
     # SIGTERM stops the program as Ctrl-C does (a run installs its own handlers while it runs)
     old = signal.signal(signal.SIGTERM, _terminate)
     try:
@@ -170,6 +170,7 @@ def main(argv=None) -> int:
         print(f"error: {err}", file=sys.stderr)
         return 2
     except (Interrupted, KeyboardInterrupt) as err:
+        quiet_llvmlite_finalizers()  # the signal may have cut a compiler object in half
         signum = err.signum if isinstance(err, Interrupted) else signal.SIGINT
         what = " before the run started: nothing was written" if args.command in ("run", "validate", "resume") else ""
         print(f"stopped by {signal.Signals(signum).name}{what}", file=sys.stderr)

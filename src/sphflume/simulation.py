@@ -156,10 +156,9 @@ class _StopRequests:
             # __init__ cut before it holds a pointer); its finalizer then fails when collected,
             # here or at exit. Collect what is garbage now, and keep those finalizers quiet after
             gc.collect()
-            quiet = getattr(self._old_hook, "quiet_llvmlite", False)  # once per process is enough
-            sys.unraisablehook = self._old_hook if quiet else _quiet_llvmlite_finalizers(self._old_hook)
-        else:
-            sys.unraisablehook = self._old_hook
+        sys.unraisablehook = self._old_hook
+        if self.received is not None:
+            quiet_llvmlite_finalizers()
         return False
 
 
@@ -168,17 +167,20 @@ def _from_llvmlite(info) -> bool:
     return str(getattr(info.object, "__module__", "")).startswith("llvmlite")
 
 
-def _quiet_llvmlite_finalizers(old_hook):
-    """An unraisable-exception hook that drops the errors of llvmlite's finalizers (left half
-    built by a signal during compiling, a consequence of the signal and not a fault) and passes
-    every other one to ``old_hook``."""
+def quiet_llvmlite_finalizers() -> None:
+    """From now on, drop the errors of llvmlite's finalizers (objects left half built by a signal
+    while compiling: a consequence of the signal, not a fault) and pass every other unraisable
+    exception to the hook that was in place. Installed once per process."""
+    old = sys.unraisablehook
+    if getattr(old, "quiet_llvmlite", False):
+        return
 
-    def hook(info, _old=old_hook, _from_llvmlite=_from_llvmlite):
+    def hook(info, _old=old, _from_llvmlite=_from_llvmlite):
         if not _from_llvmlite(info):
             _old(info)
 
     hook.quiet_llvmlite = True
-    return hook
+    sys.unraisablehook = hook
 
 
 def _particle_count(arrays: dict[str, np.ndarray]) -> str:
