@@ -244,6 +244,8 @@ def test_ramsden_bore_is_read_where_the_gauge_is_dry_at_rest(tmp_path):
         z = np.where(t >= arrive, max(0.47, bed) + 0.049 if x >= 21.5 else 0.47, 0.47 if wet_at_rest else np.nan)
         if x == 23.37:
             z = np.where(t >= arrive, bed + 0.049, np.nan)
+        if n == "T23.37":  # the thickness gauge there: the water in the bore, less than its surface shows
+            z = np.where(t >= arrive, 0.042, 0.016)
         cols[n] = z
     with open(tmp_path / "gauges.csv", "w", newline="") as fh:
         w = csv.writer(fh)
@@ -255,6 +257,8 @@ def test_ramsden_bore_is_read_where_the_gauge_is_dry_at_rest(tmp_path):
     by = {r.quantity: r.sphflume for r in rows}
     assert by["bore height H 0.4 m from the wall"] == pytest.approx(0.049, abs=1e-6)
     assert by["bore celerity c_w (x = 21.5 → 23.37 m)"] == pytest.approx(1.26, rel=0.015)
+    water = next(v for q, v in by.items() if q.startswith("… the bore's water there"))
+    assert water == pytest.approx(0.042, abs=1e-6)  # read in the bore's window, from its own gauge
 
 
 def test_the_wall_force_is_read_without_the_first_contacts_water_hammer():

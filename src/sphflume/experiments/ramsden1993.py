@@ -32,9 +32,11 @@ TRANSDUCER_WINDOW = 0.03
 
 
 def _gauges(run: Run):
+    """(series, x [m], surface z [m] per sample and gauge) of the surface gauges ``G<x>``."""
     g = run.series("gauges")
-    xs = np.array([float(re.sub("^G", "", n)) for n in g.names])
-    return g, xs, np.stack([g[n] for n in g.names], 1)
+    names = [n for n in g.names if re.fullmatch(r"G[0-9.]+", n)]
+    xs = np.array([float(n[1:]) for n in names])
+    return g, xs, np.stack([g[n] for n in names], 1)
 
 
 def _crest(run: Run):
@@ -171,8 +173,16 @@ def compare(run: Run, figdir: Path):
     c_w = float((xs[i_near] - xs[i_far]) / (t_near - t_far)) if np.isfinite(t_near) and t_near > t_far else np.nan
     # bore height: the depth just behind its front (the first 0.3 s after arrival)
     Hbore = float(np.nanmax(d_near[(t >= t_near) & (t <= t_near + 0.3)])) if np.isfinite(t_near) else np.nan
-    rows += [Row("bore height H 0.4 m from the wall", "m", TABLE_4_1["H"], "≈0.05", Hbore, "±10 %",
-                 reference=TABLE_4_1["H"], tolerance=0.10),
+    rows.append(Row("bore height H 0.4 m from the wall", "m", TABLE_4_1["H"], "≈0.05", Hbore, "±10 %",
+                    reference=TABLE_4_1["H"], tolerance=0.10))
+    if "T23.37" in g.names:
+        # the water the bore carries there, in the same window: broken SPH water holds empty
+        # space between its particles (not air: the model has none) that its surface counts
+        T = g["T23.37"]
+        Tbore = float(np.nanmax(T[(t >= t_near) & (t <= t_near + 0.3)])) if np.isfinite(t_near) else np.nan
+        rows.append(Row("… the bore's water there: thickness ∫φ dz (its surface less the voids between particles)", "m",
+                        TABLE_4_1["H"], None, Tbore, "±10 %", reference=TABLE_4_1["H"], tolerance=0.10))
+    rows += [
              Row("bore celerity c_w (x = 21.5 → 23.37 m)", "m/s", TABLE_4_1["c_w"], None, c_w, "±10 %",
                  reference=TABLE_4_1["c_w"], tolerance=0.10)]
     # force on the instrumented section, and Ramsden's eq 2-2 with the simulated bore height
