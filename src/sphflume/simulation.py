@@ -151,14 +151,13 @@ class _StopRequests:
     def __exit__(self, *exc):
         for sig, old in self._old.items():
             signal.signal(sig, old)
+        sys.unraisablehook = self._old_hook
         if self.received is not None:
             # a signal raised inside the compiler can leave an llvmlite object half built (its
             # __init__ cut before it holds a pointer); its finalizer then fails when collected,
-            # here or at exit. Collect what is garbage now, and keep those finalizers quiet after
-            gc.collect()
-        sys.unraisablehook = self._old_hook
-        if self.received is not None:
+            # now or at exit: keep those finalizers quiet, and collect what is garbage already
             quiet_llvmlite_finalizers()
+            gc.collect()
         return False
 
 

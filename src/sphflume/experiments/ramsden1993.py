@@ -182,9 +182,8 @@ def compare(run: Run, figdir: Path):
         Tbore = float(np.nanmax(T[(t >= t_near) & (t <= t_near + 0.3)])) if np.isfinite(t_near) else np.nan
         rows.append(Row("… the bore's water there: thickness ∫φ dz (its surface less the voids between particles)", "m",
                         TABLE_4_1["H"], None, Tbore, "±10 %", reference=TABLE_4_1["H"], tolerance=0.10))
-    rows += [
-             Row("bore celerity c_w (x = 21.5 → 23.37 m)", "m/s", TABLE_4_1["c_w"], None, c_w, "±10 %",
-                 reference=TABLE_4_1["c_w"], tolerance=0.10)]
+    rows.append(Row("bore celerity c_w (x = 21.5 → 23.37 m)", "m/s", TABLE_4_1["c_w"], None, c_w, "±10 %",
+                    reference=TABLE_4_1["c_w"], tolerance=0.10))
     # force on the instrumented section, and Ramsden's eq 2-2 with the simulated bore height
     f = run.series("forces")
     t_F, F = peak(f.t, f["section_Fx"])
