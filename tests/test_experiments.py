@@ -129,7 +129,7 @@ def test_hsiao_lin_crests_are_taken_from_each_gauge_level_at_rest(tmp_path):
     # midway between its points at 2.800 and 2.940 s (on the record's axis: t − 5 s, the crest at
     # WG1): the record would show 30 % of it. Linear interpolation is exact on a triangle whose
     # corners lie on the 0.01 s samples, so the report must read it to round-off.
-    T_SPIKE, spike = 2.87, 0.06
+    T_SPIKE, spike, WATER = 2.87, 0.06, 0.85
     instants = mod.measured()["WG22"][:, 0]
     seen = float(np.max(spike * np.maximum(0.0, 1.0 - np.abs(instants - T_SPIKE) / 0.1)))
     assert 0.25 * spike < seen < 0.35 * spike
@@ -144,6 +144,9 @@ def test_hsiao_lin_crests_are_taken_from_each_gauge_level_at_rest(tmp_path):
                 continue
             if n == "WG22":  # a short crest (a triangle 0.2 s wide) between two of the record's points
                 cols.append(0.2 + offset + spike * np.maximum(0.0, 1.0 - np.abs(t - 5.0 - T_SPIKE) / 0.1))
+                continue
+            if n == "T13.462":  # the water under WG22's surface: 0.05 m at rest, 85 % of its crest
+                cols.append(0.05 + WATER * spike * np.maximum(0.0, 1.0 - np.abs(t - 5.0 - T_SPIKE) / 0.1))
                 continue
             a = crest.get(n, 0.05)
             t_c = round(5.0 + (xs[n] - xs["WG1"]) / 1.6, 2)  # the crest passes each gauge in turn, on a sample
@@ -169,6 +172,12 @@ def test_hsiao_lin_crests_are_taken_from_each_gauge_level_at_rest(tmp_path):
             assert any("+20.0 mm" in n for n in notes)
         got = {r.quantity: r for r in rows if "WG22" in r.quantity}
         assert got["WG22 peak crest elevation η"].sphflume == pytest.approx(spike, abs=1e-8)
+        # its water is read from the thickness gauge beside it, from that gauge's own level at rest
+        # (the water's depth there, not the still level: no offset is noted for it)
+        water = next(r for q, r in got.items() if "WG22's water" in q)
+        assert water.sphflume == pytest.approx(WATER * spike, abs=1e-8) and water.reference == got[
+            "WG22 peak crest elevation η"].reference
+        assert not any("T13.462" in n for n in notes)
         sampled = next(r for q, r in got.items() if "read at the record's 64 instants" in q)
         assert sampled.sphflume == pytest.approx(seen, abs=1e-8)
         # over every phase of a 0.14 s sampling the triangle shows 1 − 0.07/0.1 of itself at worst;

@@ -95,3 +95,36 @@ def test_remeasured_density_record_is_each_frames_fluid_variation(tmp_path):
         if k > 0:
             assert var[~fl].max() > 1.5 * var[fl].max()
         assert rec["max_variation"][k] == pytest.approx(var[fl].max(), rel=1e-5)
+
+
+def _mdbc_column(friction):
+    return _column(scheme=dict(boundary="mdbc", wall_friction=friction), time=dict(end=0.1, output_interval=0.05))
+
+
+def test_an_mdbc_run_is_measured_again_from_its_frames(tmp_path):
+    """mDBC's wall particles carry ghost offsets a frame does not hold: the model takes them from
+    its own build, by the frames' particle order (the case's), and the wall state it extrapolates
+    from each frame is the run's. The wall law's stress is the state's, so the force is too."""
+    case = _mdbc_column("log_law")
+    sim = sphflume.Simulation(case, out_dir=tmp_path / "run", progress=False)
+    sim.run()
+    sim.model.evaluate()
+    final = sim.model.solid_force(0)
+    res = remeasure(tmp_path / "run", tmp_path / "again")
+    assert res.info["status"] == "completed" and res.info["frames"] == 3
+    _, mine = read_series(tmp_path / "run" / "gauges.csv")
+    _, again = read_series(tmp_path / "again" / "gauges.csv")
+    np.testing.assert_allclose(again, mine, rtol=0, atol=2e-6)  # the CSV's rounding, as for DBC
+    _, f = read_series(tmp_path / "again" / "forces.csv")
+    # the force on the tank is mDBC's (its wall pressures and the wall law's friction) at the
+    # final state, to the CSV's 6 figures (the collapsing column pushes the tank by > 50 N/m)
+    assert abs(final[0]) > 50.0
+    np.testing.assert_allclose(f[-1, 1:3], final, rtol=2e-6)
+
+
+def test_a_run_whose_walls_keep_a_history_is_refused(tmp_path, capsys):
+    """The laminar bed layer's stress depends on its memories, which no frame holds: measuring its
+    frames again would start the layer from rest, so it is refused with the reason."""
+    sphflume.Simulation(_mdbc_column("laminar"), out_dir=tmp_path / "run", progress=False).run()
+    assert main(["remeasure", str(tmp_path / "run"), "--out", str(tmp_path / "x")]) == 2
+    assert "the laminar bed layer's memories" in capsys.readouterr().err

@@ -54,7 +54,8 @@ def remeasure(run_dir, out_dir, case: Case | None = None, every: int = 1, overwr
     measurements of ``case`` (default: the run's own case), every ``every``-th frame: a gauge, a
     probe, a force or an overtopping line added after the run, read at the frames' interval. The
     case must have the run's particles (spacing, geometry: its particle mass is used) and a
-    boundary treatment that a frame can give (dbc or repulsive). No frames are written: the
+    boundary treatment that a frame can give (dbc, repulsive, mdbc without the laminar bed
+    layer, whose memories a frame does not hold). No frames are written: the
     run's are there. run.json keeps the run's steps and wall time, and takes the largest density
     variation from the frames (the run's own record has every step's)."""
     from sphflume.experiments.common import case_of
@@ -82,7 +83,7 @@ def remeasure(run_dir, out_dir, case: Case | None = None, every: int = 1, overwr
             if pts.shape[0] != model.particles.n:
                 raise ValueError(f"{run.frames[k][1]}: {pts.shape[0]} particles, the case builds "
                                  f"{model.particles.n}: not the run's resolution or geometry")
-            yield run.frames[k][0], (pts[:, 0], pts[:, 2], v[:, 0], v[:, 2], f["density"], f["type"], mass)
+            yield run.frames[k][0], (pts[:, 0], pts[:, 2], v[:, 0], v[:, 2], f["density"], f["type"], mass, True)
 
     # the frames are the run's own: not written again (nor the board, whose record the run has)
     # the density peak is the frames' (a run's own record checks every step)
@@ -102,8 +103,9 @@ def _measure_frames(model: Model | None, case: Case | None, out: RunFolder, info
             n += 1
             if model is None:
                 continue
-            x, z, vx, vz, rho, kind, mass = state
-            model.load_frame(*(np.ascontiguousarray(a, np.float64) for a in (x, z, vx, vz, rho)), kind, mass)
+            x, z, vx, vz, rho, kind, mass, case_order = state
+            model.load_frame(*(np.ascontiguousarray(a, np.float64) for a in (x, z, vx, vz, rho)), kind, mass,
+                             t=t, case_order=case_order)
             if direct:
                 model.evaluate()  # the boundary particles' reactions to this state
             model.refresh()
@@ -172,7 +174,8 @@ def sphysics(folder, out_dir, case: Case | None = None, extract=None, nb: int | 
                 continue
             if k == 0:
                 _eos_check(case, model, cols, fluid, run.initial or run.parts[0])
-            yield t, (cols["x"], cols["z"], cols["u"], cols["w"], cols["rho"], kind, float(np.median(cols["m"][fluid])))
+            yield t, (cols["x"], cols["z"], cols["u"], cols["w"], cols["rho"], kind, float(np.median(cols["m"][fluid])),
+                   False)
 
     try:
         return _measure_frames(model, case, out, info, frames(), {"wavemakers"}, ["extraction"] * (ex is not None))

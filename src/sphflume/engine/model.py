@@ -183,25 +183,47 @@ class Model:
         self._rho_filtered = np.zeros(n if self.filter_method else 1, dtype)
         self._scratch = None  # power_terms' five sets of rates, made at its first call
 
-    def load_frame(self, x, z, vx, vz, rho, kind, mass: float) -> None:
-        """Replace the particles by a state computed elsewhere (a SPHysics PART file: positions
-        [m], velocities [m/s], densities [kg/m³], kinds), with particle mass ``mass`` [kg/m], for
-        measurements on it. Boundary treatments with rows of their own (mDBC) cannot take one."""
-        if self.boundary.extra_fields:
-            raise ValueError(f"a frame from elsewhere has no {self.boundary.extra_fields} for boundary "
-                             f"'{self.boundary.name}': use dbc or repulsive to measure it")
+    def load_frame(self, x, z, vx, vz, rho, kind, mass: float, t: float | None = None,
+                   case_order: bool = False) -> None:
+        """Replace the particles by a state computed elsewhere (positions [m], velocities [m/s],
+        densities [kg/m³], kinds), with particle mass ``mass`` [kg/m], for measurements on it.
+
+        ``case_order``: the frame lists this case's particles in the order the case builds them
+        (a sphflume run's frames, written by particle id). Then each particle keeps its body and
+        the rows a boundary treatment carries (mDBC's ghost offsets) from this model's build, and
+        ``t`` [s] puts the boards' angles (a flap's ghost offsets turn with it) where their laws
+        have them. Without it (a SPHysics PART file) a treatment with rows of its own is refused."""
         n = x.size
         kind = np.ascontiguousarray(kind, np.int8)
+        old, rows, body = self.particles, {}, None
+        if self.boundary.extra_fields and not case_order:
+            raise ValueError(f"a frame from elsewhere has no {self.boundary.extra_fields} for boundary "
+                             f"'{self.boundary.name}': use dbc or repulsive to measure it")
+        if self.boundary.frame_needs_history:
+            raise ValueError(f"boundary '{self.boundary.name}' keeps a history a frame does not hold "
+                             f"({self.boundary.frame_needs_history}): its frames cannot be measured again")
+        if case_order:
+            if n != old.n:
+                raise ValueError(f"{n} particles in the frame, the case builds {old.n}")
+            built = np.argsort(old.pid, kind="stable")  # this model's particles in build order
+            if not np.array_equal(kind, old.kind[built]):
+                raise ValueError("the frame's particle kinds are not the case's, in the case's order")
+            rows = {name: old.row(name)[built] for name in self.boundary.extra_fields}
+            body = old.body[built]
         # which solid each fixed particle stands for (its force), from the nearest exposed surface
         _, _, solid = walls.ghost_offsets(self.case, x, z, kind, np.full(n, -1),
                                           reach=self.loops.support * self.params.h)
         solid = np.where(kind == FIXED, solid, -1)
-        self.particles = ParticleSet(x, z, vx, vz, rho, kind, None, solid, self.particles.f.dtype,
-                                     self.integrator.extra_fields + self._mass_fields)
+        self.particles = ParticleSet(x, z, vx, vz, rho, kind, body, solid, self.particles.f.dtype,
+                                     self.integrator.extra_fields + tuple(rows) + self._mass_fields)
+        for name, row in rows.items():
+            self.particles.row(name)[:] = row
         self.integrator.init_state(self.particles)
         self.params = self.params._replace(mass=float(mass))
         if self._mass_fields:
             self.particles.row("mass")[:] = self.params.mass
+        if t is not None:
+            self._board_motion_at(t)  # the frame's boards stand where they stood: not moved again
         self._allocate()
         self.moved()
 
@@ -416,6 +438,12 @@ class Model:
         """Put every wavemaker board where its law has it at time t [s]."""
         if not self.boards:
             return
+        m = self._board_motion_at(t)
+        p = self.particles
+        integrators.move_boards(p.f, p.kind, p.body, *m)
+
+    def _board_motion_at(self, t: float) -> np.ndarray:
+        """``board_motion`` filled with every board's motion at time t [s] (nothing moved)."""
         m = self.board_motion
         for k, law in enumerate(self.boards):
             m[:, k] = 0.0
@@ -427,8 +455,7 @@ class Model:
                 axis = 1 if self._board_axis[k] == "z" else 0  # row offset: x or z
                 m[axis, k] = law.displacement(t)
                 m[2 + axis, k] = law.velocity(t)
-        p = self.particles
-        integrators.move_boards(p.f, p.kind, p.body, *m)
+        return m
 
     def positions_updated(self, t: float, dt: float = 0.0) -> None:
         """After the integrator has moved the fluid to time t [s] by a step dt [s]: the XSPH

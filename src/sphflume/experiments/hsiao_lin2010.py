@@ -37,6 +37,10 @@ THESIS_FORCE = {"Fh": 19.0, "Fv": 70.0}      # the thesis' 70 / 19, swapped alik
 TAW_Q = 0.00042  # m³/s per m: the thesis' TAW estimate (eqs 6-3, 6-4, ξm = 1.36, all γ = 1)
 
 
+#: a thickness gauge beside a surface gauge, read as that gauge's water (the bore at WG22 breaks)
+WATER_GAUGES = {"WG22": "T13.462"}
+
+
 def measured() -> dict[str, np.ndarray]:
     """Measured records: gauge name → (t [s] from the crest at WG1, η or depth [m])."""
     folder = resources.files("sphflume.experiments") / "data" / "hsiao_lin_2010"
@@ -146,6 +150,14 @@ def compare(run: Run, figdir: Path):
         ap = peak_at_instants(sim_t[window], sim[window], a[:, 0])
         rows.append(Row(f"  {name}, the run read at the record's {len(a)} instants (a point every {step:.2g} s)",
                         "m", f"{mp:.4g}", None, ap, f"±{100 * tol:.0f} %", reference=mp, tolerance=tol))
+        water = WATER_GAUGES.get(name)
+        if water in g.names:
+            # the water under that surface, read alike: broken SPH water holds empty space between
+            # its particles (not air: the model has none) that a surface reading counts as water
+            _, wp = peak(sim_t[window], (g[water] - base[water])[window])
+            rows.append(Row(f"  … {name}'s water: thickness ∫φ dz at {water} (its surface less the voids "
+                            "between particles)", "m", f"{mp:.4g}", None, wp, f"±{100 * tol:.0f} %",
+                            reference=mp, tolerance=tol))
         lo = lowest_sampled_peak(sim_t[window], sim[window], step)
         if np.isfinite(sp) and sp > 0 and lo < 0.95 * sp:
             cut.append(f"{name} {100 * (lo / sp - 1):+.0f} %")
@@ -233,7 +245,8 @@ def compare(run: Run, figdir: Path):
              "Measured: the paper's Fig. 8 records as digitized by the Basilisk project (t = 0 when the "
              "crest passes WG1); the thesis' own reading of the same figure is given beside them. "
              "Forces: 148 and 40 N/m (paper, via the thesis). Thesis SPHysics: §6.1.3."]
-    off = {n: base[n] - h for n in g.names if n not in BED and abs(base[n] - h) > REST_NOTE}
+    off = {n: base[n] - h for n in g.names
+           if n not in BED and n not in WATER_GAUGES.values() and abs(base[n] - h) > REST_NOTE}
     thick = [q.name for q in case.gauges if q.name in BED and q.reading == "thickness"]
     notes = [f"Simulated crest passes WG1 at t = {t_wg1:.3f} s; every record is shifted by that.",
              "The measured records are digitized curves with a point every "

@@ -58,6 +58,8 @@ class BoundaryTreatment:
     filter_with_boundary = True
     in_sums = True
     pair_image = (False, 1)  # off, with loops.build's default slip (mdbc.FREE_SLIP)
+    #: what of its state a particle frame cannot give (measuring frames again is refused), or ""
+    frame_needs_history = ""
 
     def __init__(self, scheme):
         self.scheme = scheme

@@ -188,6 +188,8 @@ class MDBC(BoundaryTreatment):
         if mdbc.WALL_STATES[scheme.wall_state] == mdbc.PAIRWISE:
             self.pair_image = (True, self.slip)
         self.friction = scheme.wall_friction != "none"
+        # the laminar layer's wall stress depends on its history (the layers' memories, below)
+        self.frame_needs_history = "the laminar bed layer's memories" if scheme.wall_friction == "laminar" else ""
         self._wall = None  # the friction's work arrays, made at its first evaluation (cells sorted)
         # the laminar layer's memories, one row per fixed wall particle facing the fluid (by pid:
         # they stay with their wall points through every reorder); empty for the other laws
