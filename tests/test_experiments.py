@@ -30,8 +30,13 @@ def test_preview_runs_and_every_probe_is_plausible(name, tmp_path):
     thickness = {q.name for q in case.gauges if q.reading == "thickness"}
     for n in g.names:
         z = g[n]
-        if n in thickness:  # the water over a gauge on the dry seawall: none, to a few mm of the
-            assert np.all((z >= 0.0) & (z < 0.012)), (n, z.min(), z.max())  # kernel's reach
+        if n in thickness:
+            from sphflume.experiments.common import bed_z
+            still = SWL[name] - bed_z(case, case.gauges[[q.name for q in case.gauges].index(n)].x)
+            if still <= 0.0:  # the water over a gauge on the dry seawall: none, to a few mm of the
+                assert np.all((z >= 0.0) & (z < 0.012)), (n, z.min(), z.max())  # kernel's reach
+            else:  # in still water: its depth, to the spacing (the lattice holds whole rows)
+                assert np.all(np.abs(z - still) < case.resolution.dx), (n, still, z.min(), z.max())
             continue
         # wet gauges read the still water to a few mm at t ≤ 0.25 s (the wave has not arrived;
         # the dam-break bore of esteban2008 has not reached its gauges); dry ones read NaN

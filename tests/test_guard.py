@@ -11,6 +11,10 @@ from sphflume.setup import geometry
 from tests.conftest import every_band, make_case, position_codes
 
 STATE = Path(__file__).parent / "data" / "hsiao_lin_toe_state.npz"
+#: the state was saved when the case's flume ended at x = 15 m (its lee beach now runs to 18 m;
+#: the gauges up that beach go with it: this test reads none)
+FLUME_OF_THE_STATE = {"domain.x": [0.0, 15.0], "solids.1.points": [[10.0, 0.0], [15.0, 0.25]],
+                      "solids.2.x": [0.0, 15.0], "fluid_regions.0.x": [0.0, 15.0], "gauges": []}
 
 
 def depth_inside(case, x, z):
@@ -63,7 +67,8 @@ def test_hsiao_lin_beach_toe_holds(guarded):
     a lattice spacing deep by t = 7.3 s; with it no fluid particle is behind any wall line at any
     step (1e-9 m: round-off of putting it on the line). The unguarded half shows the test can fail."""
     state = np.load(STATE)
-    case = sphflume.load_case("hsiao_lin2010", {"scheme.boundary": "mdbc", "scheme.no_penetration": guarded})
+    case = sphflume.load_case("hsiao_lin2010", {"scheme.boundary": "mdbc", "scheme.no_penetration": guarded,
+                                                **FLUME_OF_THE_STATE})
     m = restart(case, state)
     t, deepest = float(state["t"]), 0.0
     while t < 7.3 - 1e-9:

@@ -234,7 +234,7 @@ def compare(run: Run, figdir: Path):
         t_f, _ = peak(f.t, ff["sampling"][0])
         t_q, _ = peak(o.t, Q)
         instants = [t_wg1, t_wg1 + peak(g.t - t_wg1, g["WG10"])[0], t_f, t_q]
-        figs += snapshot_figures(run, figdir, sorted(t for t in set(instants) if np.isfinite(t)), (11.5, 15.0),
+        figs += snapshot_figures(run, figdir, sorted(t for t in set(instants) if np.isfinite(t)), (11.5, 16.5),
                                  (0.0, 0.45), "crest at WG1, crest at WG10, peak horizontal force, peak overtopping",
                                  outl)
         early = [run.frame_near(t) for t in (2.0, 2.5)]
