@@ -291,3 +291,22 @@ def test_the_wall_force_is_read_without_the_first_contacts_water_hammer():
     assert F_m == pytest.approx(4.5, rel=0.01)
     assert t_m == pytest.approx(top, abs=0.011)
     assert running_mean_peak(t, F, 0.01) == (contact, 8.0)
+
+
+def test_a_records_zero_is_its_level_before_the_wave():
+    # A record digitized 4 mm off zero: a sech² wave 0.05 m high, η = H sech²(k(t − t0)) with
+    # k = 4 /s (the lab wave's kc ≈ 4.1 /s), on that offset, sampled every 0.14 s as WG22's record.
+    # 0.5 s before it reaches a fifth of its height it stands 0.2 mm up; the median of the points
+    # before then is its tail 1.4 s ahead, < 0.01 mm: the level is the offset to 0.5 mm. A record
+    # that starts as its wave arrives has none (None, not 0).
+    from sphflume.experiments.common import record_zero
+    t = np.arange(0.0, 6.0, 0.14)
+    v = 0.004 + 0.05 / np.cosh(4.0 * (t - 3.0)) ** 2
+    z0 = record_zero(np.column_stack([t, v]))
+    assert z0 == pytest.approx(0.004, abs=5e-4) and z0 >= 0.004
+    late = t >= 2.9
+    assert record_zero(np.column_stack([t[late], v[late]])) is None
+    # the Hsiao & Lin records on the seawall stand 4.0–4.4 mm up before any water reaches them
+    from sphflume.experiments.hsiao_lin2010 import measured
+    for n in ("WG28", "WG37", "WG40"):
+        assert 0.0035 < record_zero(measured()[n]) < 0.0050

@@ -73,6 +73,23 @@ def rest_levels(series, names, still: float, window=REST_WINDOW) -> dict[str, fl
     return out
 
 
+#: a record's points this long [s] before its wave first rises by a fifth of its peak are before
+#: the wave: there the Hsiao & Lin wave's sech² front (kc ≈ 4.1 /s) stands about 0.3 mm up
+BEFORE_THE_WAVE = 0.5
+
+
+def record_zero(record: np.ndarray, lead: float = BEFORE_THE_WAVE) -> float | None:
+    """The level [m] a measured record (t [s], v [m]) stands at before its wave arrives: the
+    median of its points more than ``lead`` [s] before it first reaches a fifth of its peak, or
+    None where it has fewer than two such points (it starts as the wave arrives). A gauge zeroed
+    at still water — or standing dry on a structure — reads 0 there; a digitized record that
+    does not has an offset, which a comparison of the wave's rise must take out."""
+    t, v = record[:, 0], record[:, 1]
+    rise = t[np.argmax(v >= 0.2 * v.max())]
+    before = v[t < rise - lead]
+    return float(np.median(before)) if before.size >= 2 else None
+
+
 def peak_at_instants(t: np.ndarray, v: np.ndarray, instants: np.ndarray) -> float:
     """The largest value of the record (t [s], v) read, by linear interpolation, at the given
     instants [s] only (those within its span; NaN samples skipped): the peak a record sampled at

@@ -13,8 +13,8 @@ from sphflume.io.report import Figure, Row, plot_series, plot_snapshots
 from sphflume.io.results import Run, peak
 from sphflume.setup.faces import face_probe_points
 from sphflume.experiments.common import (REST_NOTE, REST_WINDOW, bed_z, case_of, density_rows, draw_records,
-                                         face_probe_force, lowest_sampled_peak, peak_at_instants, rest_levels,
-                                         run_line, snapshot_figures, still_water_level)
+                                         face_probe_force, lowest_sampled_peak, peak_at_instants, record_zero,
+                                         rest_levels, run_line, snapshot_figures, still_water_level)
 
 CASE = "hsiao_lin2010"
 TITLE = "Hsiao & Lin (2010) — solitary wave on a seawall"
@@ -132,7 +132,7 @@ def compare(run: Run, figdir: Path):
     g = run.series("gauges")
     case, h, base, BED, t_wg1 = _aligned(run)
     meas = measured()
-    rows, notes, cut, steps = [], [], [], {}
+    rows, notes, cut, steps, zeros = [], [], [], {}, {}
     for name, a in meas.items():
         sim_t = g.t - t_wg1
         sim = g[name] - base[name]
@@ -150,6 +150,14 @@ def compare(run: Run, figdir: Path):
         ap = peak_at_instants(sim_t[window], sim[window], a[:, 0])
         rows.append(Row(f"  {name}, the run read at the record's {len(a)} instants (a point every {step:.2g} s)",
                         "m", f"{mp:.4g}", None, ap, f"±{100 * tol:.0f} %", reference=mp, tolerance=tol))
+        z0 = record_zero(a)
+        zeros[name] = z0
+        if z0 is not None and abs(z0) > REST_NOTE:
+            # the record stands off zero before its wave (on the seawall: before any water can be
+            # there), so the wave's rise in it is its peak less that level
+            rows.append(Row(f"  {name}, against the record's rise from its level before the wave "
+                            f"({1000 * z0:.1f} mm)", "m", f"{mp - z0:.4g}", None, sp, f"±{100 * tol:.0f} %",
+                            reference=mp - z0, tolerance=tol))
         water = WATER_GAUGES.get(name)
         if water in g.names:
             # the water under that surface, read alike: broken SPH water holds empty space between
@@ -256,6 +264,12 @@ def compare(run: Run, figdir: Path):
              "curve."
              + (" Over every phase of such a sampling, this run's peaks would read as low as: " + ", ".join(cut)
                 + " (the band the timing alone leaves)." if cut else ""),
+             "The shipped records do not all start from zero: before its wave arrives "
+             + ", ".join(f"{n} stands at {1000 * z:.1f} mm" for n, z in zeros.items() if z is not None)
+             + (" (" + ", ".join(n for n, z in zeros.items() if z is None) + ": the record starts as its wave "
+                "arrives)" if any(z is None for z in zeros.values()) else "")
+             + ". On the seawall no water can be there yet, so that level is the record's zero, as the run's "
+             "are taken from theirs; a row judges the run against each record's rise from it.",
              f"η at a wet gauge is taken from its own level at rest (the median over t = {REST_WINDOW[0]:g}–"
              f"{REST_WINDOW[1]:g} s), as a laboratory zeroes its gauges"
              + (": here " + ", ".join(f"{n} {1000 * v:+.1f} mm" for n, v in off.items()) + " from the still level "
