@@ -183,6 +183,11 @@ def test_hsiao_lin_crests_are_taken_from_each_gauge_level_at_rest(tmp_path):
         assert water.sphflume == pytest.approx(WATER * spike, abs=1e-8) and water.reference == got[
             "WG22 peak crest elevation η"].reference
         assert not any("T13.462" in n for n in notes)
+        # the water on the face at each force peak is read from WG28's record at its instant: this
+        # run's forces peak in its first 0.1 s, when the synthetic WG28 is dry (4e-16 m), so the
+        # note gives 0.0 mm at each and reads the peaks as a film's
+        water_note = next(n for n in notes if n.startswith("The water on the front face"))
+        assert water_note.count(" 0.0 mm") == 4 and "a film's pressure ringing" in water_note
         sampled = next(r for q, r in got.items() if "read at the record's 64 instants" in q)
         assert sampled.sphflume == pytest.approx(seen, abs=1e-8)
         # over every phase of a 0.14 s sampling the triangle shows 1 − 0.07/0.1 of itself at worst;

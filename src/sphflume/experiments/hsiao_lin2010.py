@@ -37,6 +37,9 @@ THESIS_FORCE = {"Fh": 19.0, "Fv": 70.0}      # the thesis' 70 / 19, swapped alik
 TAW_Q = 0.00042  # m³/s per m: the thesis' TAW estimate (eqs 6-3, 6-4, ξm = 1.36, all γ = 1)
 
 
+#: [m] of water on the front face under which a force peak is read as a draining film's ringing
+FILM = 0.005
+
 #: a thickness gauge beside a surface gauge, read as that gauge's water (the bore at WG22 breaks)
 WATER_GAUGES = {"WG22": "T13.462"}
 
@@ -174,10 +177,16 @@ def compare(run: Run, figdir: Path):
 
     f = run.series("forces")
     ff = face_forces(f)
-    _, fh = peak(f.t, ff["sampling"][0])
-    _, fv = peak(f.t, ff["sampling"][1])
-    _, fh_d = peak(f.t, ff["boundary"][0])
+    t_fh_s, fh = peak(f.t, ff["sampling"][0])
+    t_fv_s, fv = peak(f.t, ff["sampling"][1])
+    t_fh, fh_d = peak(f.t, ff["boundary"][0])
     t_fv, fv_d = peak(f.t, ff["boundary"][1])
+    # the water on the front face (WG28, mid-face) at each peak: a face that holds a few
+    # millimetres cannot carry a load of 100 N/m and more (hydrostatically 650 Pa is 6.6 cm), so
+    # a peak there is the pressure ringing of a film draining off it
+    on_face = {what: float(np.interp(tp, g.t, g["WG28"] - base["WG28"]))
+               for what, tp in (("F_h sampled", t_fh_s), ("F_v sampled", t_fv_s), ("F_h boundary", t_fh),
+                                ("F_v boundary", t_fv)) if "WG28" in g.names and np.isfinite(tp)}
     fh_txt, fv_txt = (f"{MEASURED_FORCE[k]:g} (quoted as F_{'v' if k == 'Fh' else 'h'})" for k in ("Fh", "Fv"))
     rows += [Row("peak horizontal force F_h on the front face (sampling volumes)", "N/m", fh_txt,
                  THESIS_FORCE["Fh"], fh, "±15 %", reference=MEASURED_FORCE["Fh"], tolerance=0.15),
@@ -239,7 +248,7 @@ def compare(run: Run, figdir: Path):
 
     if run.frames:
         outl = _outlines(run)
-        t_f, _ = peak(f.t, ff["sampling"][0])
+        t_f = t_fh_s
         t_q, _ = peak(o.t, Q)
         instants = [t_wg1, t_wg1 + peak(g.t - t_wg1, g["WG10"])[0], t_f, t_q]
         figs += snapshot_figures(run, figdir, sorted(t for t in set(instants) if np.isfinite(t)), (11.5, 16.5),
@@ -295,7 +304,12 @@ def compare(run: Run, figdir: Path):
              "F_h/F_v = tan φ = 0.25, the quoted pairs have the inverse ratio (3.7), and 148 N/m is what the "
              "measured water on the face (WG28: 5.8 cm) can exert normal to it (480 Pa over 0.31 m), not "
              "horizontally (1,950 Pa over 0.076 m). "
-             f"This run's peaks: F_v/F_h = {fv / fh:.2f} (sampling volumes), {fv_d / fh_d:.2f} (boundary particles)."]
+             f"This run's peaks: F_v/F_h = {fv / fh:.2f} (sampling volumes), {fv_d / fh_d:.2f} (boundary particles).",
+             "The water on the front face (WG28) at each force peak: "
+             + ", ".join(f"{what} {1000 * d:.1f} mm" for what, d in on_face.items())
+             + (". A peak with under 5 mm of water on the face is a film's pressure ringing as it drains, not a "
+                "load (validation/RESULTS.md, \"The lee of the seawall\")." if any(d < FILM for d in on_face.values())
+                else ".")]
     r = run.series("runup")
     if r is not None and "seawall_z" in r.names:
         _, R = peak(r.t, r["seawall_z"] - h)
