@@ -26,8 +26,8 @@ BACK_TOE = 14.045  # [m] the seawall's landward foot
 def lee_reach(run: Run):
     """(t [s], farthest x [m] of the fluid beyond the seawall's back toe) per frame."""
     out = []
-    for t, _ in run.frames:
-        f = run.frame_near(t)[1]
+    for k, (t, _) in enumerate(run.frames):
+        f = run.frame(k)
         x = f["points"][:, 0][f["type"] == FLUID]
         lee = x[x > BACK_TOE]
         out.append((t, float(lee.max()) if lee.size else np.nan))

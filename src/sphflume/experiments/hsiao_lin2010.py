@@ -248,9 +248,8 @@ def compare(run: Run, figdir: Path):
 
     if run.frames:
         outl = _outlines(run)
-        t_f = t_fh_s
         t_q, _ = peak(o.t, Q)
-        instants = [t_wg1, t_wg1 + peak(g.t - t_wg1, g["WG10"])[0], t_f, t_q]
+        instants = [t_wg1, t_wg1 + peak(g.t - t_wg1, g["WG10"])[0], t_fh_s, t_q]
         figs += snapshot_figures(run, figdir, sorted(t for t in set(instants) if np.isfinite(t)), (11.5, 16.5),
                                  (0.0, 0.45), "crest at WG1, crest at WG10, peak horizontal force, peak overtopping",
                                  outl)
@@ -307,8 +306,8 @@ def compare(run: Run, figdir: Path):
              f"This run's peaks: F_v/F_h = {fv / fh:.2f} (sampling volumes), {fv_d / fh_d:.2f} (boundary particles).",
              "The water on the front face (WG28) at each force peak: "
              + ", ".join(f"{what} {1000 * d:.1f} mm" for what, d in on_face.items())
-             + (". A peak with under 5 mm of water on the face is a film's pressure ringing as it drains, not a "
-                "load (validation/RESULTS.md, \"The lee of the seawall\")." if any(d < FILM for d in on_face.values())
+             + (f". A peak with under {1000 * FILM:g} mm of water on the face is a film's pressure ringing as it "
+                "drains, not a load (validation/RESULTS.md, \"The lee of the seawall\")." if any(d < FILM for d in on_face.values())
                 else ".")]
     r = run.series("runup")
     if r is not None and "seawall_z" in r.names:
