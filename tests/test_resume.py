@@ -277,3 +277,42 @@ def test_a_checkpoint_that_does_not_fit_the_build_is_refused_in_one_line(tmp_pat
     assert "checkpoint.npz" in err and "checkpoint array 'f'" in err
     assert f"builds it has {n:,} particles, the checkpoint {n - 1:,}" in err
     assert (tmp_path / "run" / "run.json").read_text() == before  # the run's record is left as it was
+
+
+def test_a_resume_can_change_the_cfl_number_and_nothing_else(tmp_path, capsys):
+    # a wave's approach at ζ = 0.4, its impact at the case's ζ = 0.2 (validation/RESULTS.md,
+    # the thirty-first session's section): the changed ζ must hold from the checkpoint on, be
+    # recorded in run.json and the report's run line, and leave the flow the same
+    import shutil
+    from sphflume.experiments.common import run_line
+    from sphflume.io.results import Run
+    from sphflume.setup.case import CaseError
+    case = sphflume.load_case(CASE, {"time.end": 0.2, "scheme.cfl": 0.4})
+    sphflume.Simulation(case, out_dir=tmp_path / "a", progress=False).run()
+    shutil.copytree(tmp_path / "a", tmp_path / "b")
+    a = sphflume.Simulation.resume(tmp_path / "a", end_time=0.4, progress=False).run()
+    b = sphflume.Simulation.resume(tmp_path / "b", end_time=0.4, progress=False, changes={"scheme.cfl": 0.2}).run()
+    assert b.info["status"] == "completed" and b.info["case"]["scheme"]["cfl"] == 0.2
+    assert "changed" not in b.info["sittings"][0]
+    assert b.info["sittings"][1]["changed"] == {"scheme.cfl": [0.4, 0.2]}
+    assert "scheme.cfl 0.4 until t = 0.2 s, 0.2 from then on" in run_line(Run(tmp_path / "b"))
+    # Δt = ζ·min(Δt_f, Δt_cv) (eq 3-23): half the ζ, twice the steps, less the steps that land
+    # on an instant (10 gauge instants and 2 frames in the 0.2 s: measured 300 against 160)
+    na, nb = a.info["sittings"][1]["steps"], b.info["sittings"][1]["steps"]
+    assert 1.75 < nb / na < 2.05, (na, nb)
+    # the flow is ζ's to halve: the gauges of the two agree to a small fraction of the wave
+    ga, gb = a.series("gauges"), b.series("gauges")
+    assert np.array_equal(ga.t, gb.t)
+    diff = max(np.max(np.abs(ga[c] - gb[c])) for c in ga.names)
+    # [m]: measured 2e-6 (the CSV's last digit) against the 4.2 mm the wave moves G1 by
+    assert diff < 5e-5, diff
+    # what the state depends on cannot change, and a bad value is refused as a case file's is
+    with pytest.raises(CaseError, match=r"--set: resolution.dx: cannot change at a resume"):
+        sphflume.Simulation.resume(tmp_path / "a", end_time=0.6, changes={"resolution.dx": 0.02})
+    with pytest.raises(CaseError, match=r"--set: scheme.cfl: .*less than or equal to 1"):
+        sphflume.Simulation.resume(tmp_path / "a", end_time=0.6, changes={"scheme.cfl": 1.5})
+    before = (tmp_path / "a" / "run.json").read_text()
+    assert main(["resume", str(tmp_path / "a"), "--end-time", "0.6", "--set", "eos.coef_sound=20"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: --set: eos.coef_sound: cannot change") and "\n" not in err
+    assert (tmp_path / "a" / "run.json").read_text() == before

@@ -5,7 +5,7 @@
     sphflume check FILE                  validate a case file, run nothing
     sphflume run CASE_OR_FILE [--out DIR] [--end-time T] [--threads N] [--set KEY=VALUE ...]
                  [--resolution NAME] [--scheme NAME] [--domain NAME] [--overwrite] [--force]
-    sphflume resume RUN_DIR [--end-time T] [--threads N]     continue a stopped run from its checkpoint
+    sphflume resume RUN_DIR [--end-time T] [--threads N] [--set scheme.cfl=Z]   continue a stopped run from its checkpoint
     sphflume validate CASE [--resolution preview|thesis|fine] [...]   run, then write the report
     sphflume report CASE RUN_DIR                                      rebuild a report from a run
     sphflume compare RUN_DIR RUN_DIR ... [--out DIR]                  runs of one lab case side by side
@@ -64,6 +64,8 @@ def _parser() -> argparse.ArgumentParser:
     rs.add_argument("run_dir", help="the run's output folder")
     rs.add_argument("--end-time", type=float, help="physical end time [s] (default: the run's)")
     rs.add_argument("--threads", type=int, help="CPU threads (default: the run's, for a bit-identical result)")
+    rs.add_argument("--set", action="append", metavar="KEY=VALUE",
+                    help="change, from the checkpoint on, a key the state does not depend on: scheme.cfl (the CFL number)")
     v = sub.add_parser("validate", help="run a laboratory case and write its validation report")
     v.add_argument("case", help="hsiao_lin2010, ramsden1993 or esteban2008")
     v.add_argument("--out", help="output folder (default: the case's output.folder + the variants)")
@@ -358,7 +360,8 @@ def _resume(args) -> int:
         print(f"error: --end-time: must be a finite number of seconds > 0, got {args.end_time}", file=sys.stderr)
         return 2
     try:
-        sim = Simulation.resume(args.run_dir, end_time=args.end_time, threads=args.threads)
+        sim = Simulation.resume(args.run_dir, end_time=args.end_time, threads=args.threads,
+                                changes=parse_overrides(args.set))
     except ValueError as err:
         print(f"error: {args.run_dir}: {err}", file=sys.stderr)
         return 2
@@ -374,6 +377,7 @@ def _go(sim) -> int:
     from sphflume.engine.watch import Unstable
     case, p = sim.case, sim.particles
     again = f"resumed at t = {sim.resumed_from:.6g} s, " if sim.resumed_from is not None else ""
+    again += "".join(f"{k} {a} → {b}, " for k, (a, b) in sim.changed.items())
     print(f"{case.name}: {again}{p.n_fluid} fluid + {p.n_boundary} boundary particles, h = {sim.params.h:.4g} m, "
           f"c0 = {sim.model.c0:.4g} m/s, {case.scheme.integrator}, {sim.threads} thread(s), to t = {sim.end_time} s")
     try:

@@ -31,8 +31,14 @@ from sphflume.io.checkpoint import CheckpointError, read_checkpoint, write_check
 from sphflume.io.folder import RunFolder
 from sphflume.io.output import write_json
 from sphflume.io.results import Run
-from sphflume.setup.case import Case
+from sphflume.setup.case import Case, CaseError, case_from_dict
 from sphflume.setup.preflight import preflight
+
+#: The case keys a resume may change (``sphflume resume --set``): those that change neither the
+#: particles built nor any state a checkpoint holds. The CFL number ζ is one: the step is set
+#: from the state at every step (eq 3-23), so a run can take a wave's approach at a larger ζ
+#: and its impact at the case's (validation/RESULTS.md, the thirty-first session's section).
+RESUME_KEYS = ("scheme.cfl",)
 
 #: Two instants closer than this [s] are one instant (k·0.01 and j·0.025 differ in the last bit).
 SAME_INSTANT = 1e-9
@@ -244,14 +250,18 @@ class Simulation:
         self.checkpoints = 0
         self.checkpoint_s = 0.0         # wall time spent writing checkpoints [s]
         self._resume: tuple[dict, dict] | None = None
+        self.changed: dict[str, list] = {}  # this sitting's changed keys: {key: [before, now]}
         self._stop_request: str | None = None
 
     @classmethod
     def resume(cls, folder: str | Path, end_time: float | None = None, threads: int | None = None,
-               progress: bool | None = None) -> "Simulation":
+               progress: bool | None = None, changes: dict | None = None) -> "Simulation":
         """The run whose checkpoint is in ``folder``, ready to ``run()`` on from it to its end
         time (or a later ``end_time`` [s]: a run can be extended). With the same threads it
-        continues bit for bit as the uninterrupted run would have."""
+        continues bit for bit as the uninterrupted run would have.
+
+        ``changes`` ({dotted key: value}, only the keys of :data:`RESUME_KEYS`) take effect from
+        the checkpoint on; each sitting records what it changed (``run.json``'s ``sittings``)."""
         folder = Path(folder)
         arrays, meta = read_checkpoint(folder)
         raw = dict(meta["case"])
@@ -259,6 +269,9 @@ class Simulation:
         if src and not src.startswith("<") and not Path(src).is_absolute():
             raw["source"] = str(Path(meta["cwd"]) / src)  # motion files are found beside it
         case = Case.model_validate(raw)
+        changed = {}
+        if changes:
+            case, changed = _changed_case(raw, case, changes)
         end = meta["end_time"] if end_time is None else end_time
         if end <= meta["driver"]["t"] + SAME_INSTANT:
             raise CheckpointError(folder / "checkpoint.npz", f"the run already reached t = {meta['driver']['t']:.6g} s "
@@ -276,6 +289,7 @@ class Simulation:
                                   f"{sim.particles.n:,} particles, the checkpoint {_particle_count(arrays)}; it was "
                                   "written by a version that built this case otherwise: resume it with that version")
         sim._resume = (arrays, meta)
+        sim.changed = changed
         return sim
 
     @property
@@ -358,8 +372,11 @@ class Simulation:
         self.checkpoint_s += time.perf_counter() - w0
 
     def _segment(self, wall_s: float, status: str) -> dict:
-        return {"from_t": self._t_start, "to_t": self.t, "steps": self.steps - self._steps_start,
-                "wall_s": wall_s, "status": status, "started": self._started}
+        seg = {"from_t": self._t_start, "to_t": self.t, "steps": self.steps - self._steps_start,
+               "wall_s": wall_s, "status": status, "started": self._started}
+        if self.changed:
+            seg["changed"] = self.changed
+        return seg
 
     # ------------------------------------------------------------------ run
 
@@ -547,6 +564,30 @@ class Simulation:
                          **{f"sample_{k}": v for k, v in self.sample_s.items()}},
             "particle_steps_per_s": p.n * self.steps / wall_total if wall_total > 0 else None,
         }
+
+
+def _changed_case(raw: dict, case: Case, changes: dict) -> tuple[Case, dict]:
+    """The checkpoint's case with ``changes`` applied, and {key: [before, now]} for each key
+    whose value differs; a :class:`CaseError` (file ``--set``) for a key a resume cannot change
+    or a value the case does not take."""
+    for key in changes:
+        if key not in RESUME_KEYS:
+            raise CaseError("--set", key, "cannot change at a resume: the checkpoint's particles and state were "
+                                          f"made with it (a resume may change only {', '.join(RESUME_KEYS)})")
+    raw = dict(raw)
+    src = raw.pop("source", "<checkpoint>")
+    try:
+        new = case_from_dict(raw, src, changes)
+    except CaseError as err:
+        raise CaseError("--set", err.key, err.reason) from None
+    before, now = case.model_dump(), new.model_dump()
+
+    def value(d, key):
+        for k in key.split("."):
+            d = d[k]
+        return d
+    changed = {k: [value(before, k), value(now, k)] for k in changes if value(before, k) != value(now, k)}
+    return new, changed
 
 
 class _threads:

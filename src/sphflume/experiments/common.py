@@ -184,6 +184,10 @@ def run_line(run: Run) -> str:
     if "run" in src:  # measured again from a run's frames (replay.remeasure)
         how += (f"; measured from {i.get('frames')} of its {src['frames']} particle frames ({src['run']}, "
                 f"{src.get('run_status')}): every record at the frames' interval")
+    # a key changed at a resume (ζ for an impact): the run line says from when
+    for seg in i.get("sittings", []):
+        for key, (before, now) in seg.get("changed", {}).items():
+            how += f"; {key} {before} until t = {seg['from_t']:.4g} s, {now} from then on"
     sch = i["case"].get("scheme", {})
     # the walls change what a lab case reads (DBC's drag, mDBC's free slip): say which they were
     walls = sch.get("boundary", "?") + ("" if sch.get("wall_friction", "none") == "none"
