@@ -7,8 +7,8 @@ For each frame of the run in [T0, T1]: the fluid particles that count as water (
 largest |ρ − ρ0|/ρ0, how many of them exceed the limit, the 99.9th percentile, and where the
 largest one is and how fast it moved one frame before (|v|/c0: a water hammer's Δρ/ρ0 = ΔU/c0).
 The frames are the run's own (positions, velocities, densities by particle id), so nothing is
-re-run. The fraction is summed here over the frame with the case's kernel (Wendland C2 or the
-cubic spline), h, ρ0 and c0 from the run's case.
+re-run. The fraction is summed here over the frame with the case's kernel (``physics.kernels``),
+h, ρ0 and c0 from the run's case.
 """
 from __future__ import annotations
 
@@ -22,63 +22,60 @@ from sphflume.engine.particles import FLUID
 from sphflume.experiments.common import case_of
 from sphflume.io.results import Run
 from sphflume.measure.density import BULK_FRACTION
+from sphflume.physics import kernels
 
 
-@numba.njit(cache=False)
-def _fractions(x, z, vol, h, wendland):
-    """Σⱼ VⱼW(rᵢⱼ, h) over the points (x, z) [m] with volumes vol [m²] (2-D kernels, support 2h)."""
-    n = x.size
-    cell = 2.0 * h
-    x0, z0 = x.min(), z.min()
-    nx = int((x.max() - x0) / cell) + 1
-    nz = int((z.max() - z0) / cell) + 1
-    key = np.empty(n, np.int64)
-    for i in range(n):
-        key[i] = int((x[i] - x0) / cell) * nz + int((z[i] - z0) / cell)
-    order = np.argsort(key)
-    start = np.full(nx * nz + 1, -1, np.int64)
-    for k in range(n - 1, -1, -1):
-        start[key[order[k]]] = k
-    end = np.zeros(nx * nz, np.int64)
-    for k in range(n):
-        end[key[order[k]]] = k + 1
-    a = 7.0 / (4.0 * np.pi * h * h) if wendland else 10.0 / (7.0 * np.pi * h * h)
-    out = np.zeros(n)
-    for i in range(n):
-        ci = int((x[i] - x0) / cell)
-        cj = int((z[i] - z0) / cell)
-        s = 0.0
-        for di in range(-1, 2):
-            for dj in range(-1, 2):
-                u, w = ci + di, cj + dj
-                if u < 0 or w < 0 or u >= nx or w >= nz:
-                    continue
-                c = u * nz + w
-                if start[c] < 0:
-                    continue
-                for k in range(start[c], end[c]):
-                    j = order[k]
-                    q = np.hypot(x[i] - x[j], z[i] - z[j]) / h
-                    if q >= 2.0:
+def fraction_sum(kernel: str):
+    """A compiled Σⱼ VⱼW(rᵢⱼ, h) over points (x, z) [m] with volumes vol [m²], with the case's
+    kernel (``physics.kernels``, the functions every backend compiles)."""
+    kmod = kernels.get(kernel)
+    w = numba.njit(kmod.w)
+    reach = kmod.SUPPORT
+
+    @numba.njit
+    def fractions(x, z, vol, h):
+        n = x.size
+        cell = reach * h
+        x0, z0 = x.min(), z.min()
+        nx = int((x.max() - x0) / cell) + 1
+        nz = int((z.max() - z0) / cell) + 1
+        key = np.empty(n, np.int64)
+        for i in range(n):
+            key[i] = int((x[i] - x0) / cell) * nz + int((z[i] - z0) / cell)
+        order = np.argsort(key)
+        start = np.full(nx * nz, -1, np.int64)
+        end = np.zeros(nx * nz, np.int64)
+        for k in range(n - 1, -1, -1):
+            start[key[order[k]]] = k
+        for k in range(n):
+            end[key[order[k]]] = k + 1
+        out = np.zeros(n)
+        for i in range(n):
+            ci = int((x[i] - x0) / cell)
+            cj = int((z[i] - z0) / cell)
+            s = 0.0
+            for u in range(max(ci - 1, 0), min(ci + 2, nx)):
+                for v in range(max(cj - 1, 0), min(cj + 2, nz)):
+                    c = u * nz + v
+                    if start[c] < 0:
                         continue
-                    if wendland:
-                        wk = (1.0 - 0.5 * q) ** 4 * (2.0 * q + 1.0)
-                    elif q < 1.0:
-                        wk = 1.0 - 1.5 * q * q + 0.75 * q ** 3
-                    else:
-                        wk = 0.25 * (2.0 - q) ** 3
-                    s += vol[j] * a * wk
-        out[i] = s
-    return out
+                    for k in range(start[c], end[c]):
+                        j = order[k]
+                        s += vol[j] * w(np.hypot(x[i] - x[j], z[i] - z[j]), h)
+            out[i] = s
+        return out
+
+    return fractions
 
 
-def frame_density(run: Run, k: int, rho0: float, mass: float, h: float, wendland: bool):
-    """(water mask, |ρ−ρ0|/ρ0, positions N×2, velocities N×2, ids) of the fluid in frame k."""
+def frame_density(run: Run, k: int, rho0: float, mass: float, h: float, fractions):
+    """(water mask, |ρ−ρ0|/ρ0, positions N×2, velocities N×2, ids) of the fluid in frame k;
+    ``fractions`` from :func:`fraction_sum`."""
     f = run.frame(k)
     fl = f["type"] == FLUID
     x, z = f["points"][fl, 0].copy(), f["points"][fl, 2].copy()
     rho = f["density"][fl]
-    frac = _fractions(x, z, mass / rho, h, wendland)
+    frac = fractions(x, z, mass / rho, h)
     return (frac >= BULK_FRACTION, np.abs(rho / rho0 - 1.0), np.column_stack([x, z]),
             f["velocity"][fl][:, [0, 2]], f["id"][fl])
 
@@ -96,7 +93,7 @@ def main():
     case = case_of(run)  # run.json's parameters are written when a sitting ends; the case is there from its start
     rho0, h, g, c0 = case.fluid.rho0, case.resolution.h, case.fluid.gravity, speed_of_sound(case)
     mass = rho0 * case.resolution.dx ** 2  # [kg/m] one lattice cell of water
-    wendland = case.scheme.kernel == "wendland_c2"
+    fractions = fraction_sum(case.scheme.kernel)
     print(f"{a.run}: c0 = {c0:.2f} m/s, h = {h} m; at rest a depth d reads g·d/c0² "
           f"({g * 0.2 / c0 ** 2:.2%} at 0.2 m)")
     print("  t [s]  water  max      >limit  >3 %   p99.9    where (x, z) [m]    |v| one frame before /c0")
@@ -105,7 +102,7 @@ def main():
         if t < a.t0 - 1e-9 or t > a.t1 + 1e-9:
             prev = None
             continue
-        water, dev, pos, vel, ids = frame_density(run, k, rho0, mass, h, wendland)
+        water, dev, pos, vel, ids = frame_density(run, k, rho0, mass, h, fractions)
         water &= (pos[:, 0] >= a.x_range[0]) & (pos[:, 0] <= a.x_range[1])
         dw = dev[water]
         i = np.flatnonzero(water)[np.argmax(dw)]
