@@ -23,6 +23,7 @@ from sphflume.experiments.common import case_of
 from sphflume.io.results import Run
 from sphflume.measure.density import BULK_FRACTION
 from sphflume.physics import kernels
+from sphflume.setup import geometry
 
 
 def fraction_sum(kernel: str):
@@ -94,8 +95,9 @@ def main():
     rho0, h, g, c0 = case.fluid.rho0, case.resolution.h, case.fluid.gravity, speed_of_sound(case)
     mass = rho0 * case.resolution.dx ** 2  # [kg/m] one lattice cell of water
     fractions = fraction_sum(case.scheme.kernel)
+    depth = case.eos.depth if case.eos.depth is not None else geometry.fluid_depth(case)  # as c0's
     print(f"{a.run}: c0 = {c0:.2f} m/s, h = {h} m; at rest a depth d reads g·d/c0² "
-          f"({g * 0.2 / c0 ** 2:.2%} at 0.2 m)")
+          f"({g * depth / c0 ** 2:.2%} at the case's {depth} m)")
     print("  t [s]  water  max      >limit  >3 %   p99.9    where (x, z) [m]    |v| one frame before /c0")
     prev = None
     for k, (t, _) in enumerate(run.frames):
@@ -105,6 +107,10 @@ def main():
         water, dev, pos, vel, ids = frame_density(run, k, rho0, mass, h, fractions)
         water &= (pos[:, 0] >= a.x_range[0]) & (pos[:, 0] <= a.x_range[1])
         dw = dev[water]
+        if not dw.size:
+            print(f"  {t:5.2f}  no water in x = {a.x_range[0]} … {a.x_range[1]} m")
+            prev = None
+            continue
         i = np.flatnonzero(water)[np.argmax(dw)]
         speed = np.hypot(*vel[i])
         if prev is not None:  # the same particle's speed a frame earlier, by id
