@@ -327,3 +327,40 @@ def test_dropping_unreachable_boundary_particles_leaves_the_flow_as_it_was(bound
     assert np.abs(full[2]).max() > 0.5  # the water is moving
     for a, b, tol in zip(full, wet, (1e-9, 1e-9, 1e-8, 1e-8, 1e-6)):
         assert np.abs(a - b).max() < tol
+
+
+def _ramsden_corner(scheme, end):
+    """Ramsden's last 2.77 m of flume at rest, at the case's medium spacing (dx 0.015 m): the 1:50
+    beach under 6 cm … 5 mm of still water (4 … 0.3 rows) where it meets the vertical wall."""
+    return make_case(domain=dict(x=[21.0, 23.77], z=[-0.05, 0.8]),
+                     resolution=dict(dx=0.015, dz="level", coef_dx=2.0, anchor=[-0.53, 0.0]),
+                     eos=dict(coef_sound=10.0, depth=0.47), scheme=scheme,
+                     time=dict(end=end, output_interval=end),
+                     fluid_regions=[dict(type="still_water", level=0.47, x=[21.0, 23.77])],
+                     solids=[dict(type="wall", x=[23.77, 23.97], z=[0.0, 0.8]),
+                             dict(type="beach", points=[[0.52, 0.0], [23.77, 0.465]], base_z=-0.05),
+                             dict(type="tank", x=[21.0, 23.97], z=[0.0, 0.8], walls=["left", "bottom"])])
+
+
+@pytest.mark.slow
+def test_thin_still_water_on_ramsdens_beach_stays_still_on_mdbc_walls():
+    """Ramsden's mDBC walls (its ``wall_law`` scheme: free slip, the wall law, tension allowed) at
+    the case's CFL number ζ = 0.2 keep the one- and two-row film over the beach's last metre at
+    rest: measured 0.037 m/s at most over 3 s (DBC: 0.05). At ζ = 0.4 the same film clumps and
+    runs, 0.57 m/s by 0.5 s and 1–3 m/s by 3 s, and in the medium Ramsden run it rang the wall's
+    forces at ±60 N/m long before the wave came (validation/RESULTS.md, the thirty-third session):
+    this test fails there. Bound 0.1 m/s: under a fifth of that fault's speed at 0.5 s, 2.7× the
+    still water's own noise here."""
+    from sphflume.engine.model import Model
+    from sphflume.setup.case import load_case
+    scheme = load_case("ramsden1993", variants={"schemes": "wall_law"}).scheme.model_dump(exclude_unset=True)
+    end = 1.0
+    m = Model(_ramsden_corner(scheme, end))
+    t, top = 0.0, 0.0
+    while t < end - 1e-12:
+        dt, _ = m.advance(t, lambda d: min(d, end - t))
+        t += dt
+        p = m.particles
+        fl = p.kind == FLUID
+        top = max(top, float(np.sqrt(p.vx[fl] ** 2 + p.vz[fl] ** 2).max()))
+    assert top < 0.1, f"the still water reached {top:.3f} m/s"
