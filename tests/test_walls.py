@@ -345,12 +345,13 @@ def _ramsden_corner(scheme, end):
 @pytest.mark.slow
 def test_thin_still_water_on_ramsdens_beach_stays_still_on_mdbc_walls():
     """Ramsden's mDBC walls (its ``wall_law`` scheme: free slip, the wall law, tension allowed) at
-    the case's CFL number ζ = 0.2 keep the one- and two-row film over the beach's last metre at
-    rest: measured 0.037 m/s at most over 3 s (DBC: 0.05). At ζ = 0.4 the same film clumps and
-    runs, 0.57 m/s by 0.5 s and 1–3 m/s by 3 s, and in the medium Ramsden run it rang the wall's
-    forces at ±60 N/m long before the wave came (validation/RESULTS.md, the thirty-third session):
-    this test fails there. Bound 0.1 m/s: under a fifth of that fault's speed at 0.5 s, 2.7× the
-    still water's own noise here."""
+    the case's CFL number ζ = 0.2 keep the film over the beach's last 1.27 m (x > 22.5 m: under
+    2.5 cm of still water, 0.3–1.7 rows) at rest: its fastest particle, over every step to 1 s,
+    measured 0.064 m/s (in the first 0.06 s, as the lattice settles). At ζ = 0.4 the same film
+    clumps and runs, 2.02 m/s by 0.54 s, and in the medium Ramsden run it rang the wall's forces
+    at ±60 N/m long before the wave came (validation/RESULTS.md, the thirty-third session): this
+    test fails there. Bound 0.1 m/s: a twentieth of that fault's speed, 1.6× the settling's.
+    (The start transient at this flume's cut end, x = 21 m, reads 0.090 m/s and is not the film.)"""
     from sphflume.engine.model import Model
     from sphflume.setup.case import load_case
     scheme = load_case("ramsden1993", variants={"schemes": "wall_law"}).scheme.model_dump(exclude_unset=True)
@@ -361,6 +362,6 @@ def test_thin_still_water_on_ramsdens_beach_stays_still_on_mdbc_walls():
         dt, _ = m.advance(t, lambda d: min(d, end - t))
         t += dt
         p = m.particles
-        fl = p.kind == FLUID
-        top = max(top, float(np.sqrt(p.vx[fl] ** 2 + p.vz[fl] ** 2).max()))
-    assert top < 0.1, f"the still water reached {top:.3f} m/s"
+        film = (p.kind == FLUID) & (p.x > 22.5)
+        top = max(top, float(np.sqrt(p.vx[film] ** 2 + p.vz[film] ** 2).max()))
+    assert top < 0.1, f"the still film reached {top:.3f} m/s"
